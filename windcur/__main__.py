@@ -1,0 +1,3 @@
+from windcur.cli import main
+
+main()

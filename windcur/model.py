@@ -1,0 +1,198 @@
+"""The summed wind current with the precedence rules of METHOD section 7.
+
+:func:`wind_current` puts the formulas of :mod:`windcur.physics` together for a point in the
+water column or for a ship's hull: it picks the wave-current source, applies depth or draught,
+and records every assumption it made as a bit in ``flags`` (see :data:`FLAGS`). Pure and
+vectorised: numbers in, numbers out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from windcur import constants as K
+from windcur import physics as P
+
+#: Wave-current sources in order of precedence (METHOD section 7); index = code in results.
+WAVE_SOURCES = ("given", "stokes-eq15", "empirical-eq16", "paper-calibration")
+WAVE_GIVEN, WAVE_STOKES, WAVE_EMPIRICAL, WAVE_CALIBRATION = range(4)
+
+#: Assumption flags: bit -> (code, explanation). A result's ``flags`` is an int bitmask.
+FLAGS = (
+    ("gamma-held", "deflection outside the 25-35 deg of Fig. 1: held at 58 deg (10-25) or 45 deg (>35)"),
+    ("gamma-user", "deflection gamma given by the user, not taken from Fig. 1"),
+    ("wave-calibration", "wave current from the calibration implied by the paper's Tables 1-2"),
+    ("wave-calibration-extrapolated", "wind outside the 10-25 m/s of the wave calibration"),
+    ("wave-calibration-draught", "wave calibration is for the paper's 8 m draught, not this one"),
+    ("wave-surface-figure", "wave current is a surface figure, not attenuated with depth"),
+    ("latitude-clamped", "|latitude| < 10 deg: computed at the 10 deg limit of eqs. 13-14"),
+)
+GAMMA_HELD, GAMMA_USER, WAVE_CAL, WAVE_CAL_EXTRAP, WAVE_CAL_DRAUGHT, WAVE_SURFACE, LAT_CLAMPED = (
+    1 << i for i in range(len(FLAGS))
+)
+
+
+def flag_codes(mask: int) -> list[str]:
+    """The flag codes set in one bitmask, in the order of :data:`FLAGS`."""
+    return [code for i, (code, _) in enumerate(FLAGS) if mask >> i & 1]
+
+
+def flag_notes(mask: int) -> dict[str, str]:
+    """Code -> explanation for the flags set in ``mask``."""
+    return {code: note for i, (code, note) in enumerate(FLAGS) if mask >> i & 1}
+
+
+@dataclass(frozen=True)
+class WindCurrent:
+    """The summed wind current and its parts; every field broadcasts to the inputs' shape."""
+
+    drag_coefficient: np.ndarray  #: C_D, eq. 9 [-]
+    ekman_depth_m: np.ndarray  #: D_E, eq. 13 [m]
+    ekman_speed_ms: np.ndarray  #: Ekman speed at the depth asked for, eqs. 14, 3 [m/s]
+    deflection_deg: np.ndarray  #: gamma magnitude at the surface, Fig. 1 [deg]
+    ekman_angle_deg: np.ndarray  #: Ekman direction from downwind at depth, signed [deg]
+    wave_current_ms: np.ndarray  #: wave current, downwind [m/s]
+    wave_source: np.ndarray  #: index into WAVE_SOURCES
+    speed_ms: np.ndarray  #: summed speed, eq. 17 [m/s]
+    angle_deg: np.ndarray  #: theta from downwind, signed (+ right), eq. 18 corrected [deg]
+    handbook_speed_ms: np.ndarray  #: eq. 1 for comparison [m/s]
+    flags: np.ndarray  #: int bitmask of FLAGS
+
+    @property
+    def speed_kn(self):
+        return self.speed_ms / K.MS_PER_KN
+
+    def set_deg(self, wind_from_deg):
+        """Set of the summed current [deg true] for a wind from ``wind_from_deg``."""
+        return P.set_from_wind(wind_from_deg, self.angle_deg)
+
+
+def _given(x):
+    """Array of x with NaN standing for 'not given'."""
+    if x is None:
+        return np.nan
+    return np.asarray(x, dtype=float)
+
+
+def wind_current(
+    lat_deg,
+    u10,
+    *,
+    wave_height_m=None,
+    wave_period_s=None,
+    wave_current_ms=None,
+    depth_m=0.0,
+    draught_m=None,
+    deflection_deg=None,
+):
+    """The summed wind current of eqs. 14-18 at a point or on a hull.
+
+    Wave-current precedence, element by element (METHOD section 7): a wave current given
+    directly; else a wave height with a period -> eq. 15 (corrected) with the deep-water
+    wavelength; else a height alone -> eq. 16; else the paper-table calibration.
+
+    Parameters
+    ----------
+    lat_deg : numeric
+        Latitude [deg], |phi| >= 10 (the caller clamps and flags, see ``LAT_CLAMPED``).
+    u10 : numeric
+        Wind speed at 10 m, >= 0 [m/s].
+    wave_height_m, wave_period_s : numeric or None
+        Wave height [m] and period [s]; NaN elements count as not given.
+    wave_current_ms : numeric or None
+        Wave current given directly [m/s]; NaN elements count as not given.
+    depth_m : numeric
+        Depth of an object in the water column [m]. The Ekman part turns and weakens by eq. 3,
+        the eq. 15 wave part by exp(-4 pi Z / lambda); other wave sources are surface figures
+        (flagged ``wave-surface-figure`` when depth > 0). Ignored when ``draught_m`` is given.
+    draught_m : numeric or None
+        Draught of a ship [m]. The Ekman part stays at the surface (as the paper's tables have
+        it); the eq. 15 wave part is averaged over the draught; eq. 16 is a surface figure; the
+        calibration is the paper's 8 m ship (flagged when the draught differs).
+    deflection_deg : numeric or None
+        Override of gamma [deg, magnitude]; default Fig. 1 by latitude.
+
+    Returns
+    -------
+    WindCurrent
+    """
+    lat = np.asarray(lat_deg, dtype=float)
+    u = np.asarray(u10, dtype=float)
+    ship = draught_m is not None
+    depth = np.asarray(0.0 if ship else depth_m, dtype=float)
+    h = _given(wave_height_m)
+    t = _given(wave_period_s)
+    vw_given = _given(wave_current_ms)
+    gamma_user = _given(deflection_deg)
+    shape = np.broadcast(lat, u, depth, h, t, vw_given, gamma_user).shape
+    flags = np.zeros(shape, dtype=np.int64)
+
+    cd = P.drag_coefficient(u)
+    d_e = P.ekman_depth(u, lat)
+    v0 = P.ekman_surface_speed(u, lat)  # eqn 14
+
+    if deflection_deg is None:
+        gamma, held = P.deflection_maximenko_niiler(lat)
+        flags = flags | np.where(held, GAMMA_HELD, 0)
+    else:
+        gamma = np.abs(gamma_user)
+        flags = flags | GAMMA_USER
+
+    v_ek, turn = P.ekman_at_depth(v0, d_e, depth)  # eqn 3
+    side = P.hemisphere_side(lat)
+    ekman_angle = side * (gamma + turn)
+
+    cal, extrap = P.wave_current_calibrated(u)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lam = P.deep_water_wavelength(t)
+        if ship:
+            stokes = P.wave_current_stokes_mean(h, lam, draught_m)
+        else:
+            stokes = P.wave_current_stokes(h, lam, depth)
+    empirical = P.wave_current_empirical(h)
+
+    has_given = ~np.isnan(vw_given)
+    has_stokes = ~np.isnan(h) & ~np.isnan(t) & (np.asarray(t) > 0)
+    has_height = ~np.isnan(h)
+    source = np.select(
+        [has_given, has_stokes, has_height],
+        [WAVE_GIVEN, WAVE_STOKES, WAVE_EMPIRICAL],
+        WAVE_CALIBRATION,
+    )
+    source = np.broadcast_to(source, shape)
+    vw = np.select(
+        [source == WAVE_GIVEN, source == WAVE_STOKES, source == WAVE_EMPIRICAL],
+        [np.broadcast_to(x, shape) for x in (vw_given, stokes, empirical)],
+        np.broadcast_to(cal, shape),
+    )
+    is_cal = source == WAVE_CALIBRATION
+    flags = flags | np.where(is_cal, WAVE_CAL, 0) | np.where(is_cal & extrap, WAVE_CAL_EXTRAP, 0)
+    if ship:
+        off_draught = np.asarray(draught_m, dtype=float) != K.CALIBRATION_DRAUGHT_M
+        flags = flags | np.where(is_cal & off_draught, WAVE_CAL_DRAUGHT, 0)
+        surface_only = (source == WAVE_GIVEN) | (source == WAVE_EMPIRICAL)
+    else:
+        surface_only = (source != WAVE_STOKES) & (depth > 0)
+    flags = flags | np.where(surface_only, WAVE_SURFACE, 0)
+
+    speed = P.summed_speed(vw, v_ek, ekman_angle)  # eqn 17
+    angle = P.summed_angle(vw, v_ek, ekman_angle)  # eqn 18 (corrected)
+
+    def full(x):
+        return np.broadcast_to(np.asarray(x, dtype=float), shape)
+
+    return WindCurrent(
+        drag_coefficient=full(cd),
+        ekman_depth_m=full(d_e),
+        ekman_speed_ms=full(v_ek),
+        deflection_deg=full(gamma),
+        ekman_angle_deg=full(ekman_angle),
+        wave_current_ms=full(vw),
+        wave_source=source,
+        speed_ms=full(speed),
+        angle_deg=full(angle),
+        handbook_speed_ms=full(P.handbook_speed(u, lat)),
+        flags=flags,
+    )

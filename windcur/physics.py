@@ -1,0 +1,363 @@
+"""The paper's formulas for the wind-generated current, as pure vectorised functions.
+
+Every function takes floats or numpy arrays (broadcast together) and returns the same shape; no
+function reads files or prints. Equation numbers are those of
+
+    N. D. Kryukov, V. A. Shmatkov, "Account of wind currents in navigation"
+    ("Учёт течений, генерируемых ветром, при плавании судов"),
+
+with the corrections and assumptions of ``paper/METHOD.md`` (quoted as "METHOD section N").
+
+Conventions: latitude phi in signed degrees (north positive); the hemisphere only decides the
+side of the deflection, the formulas use sin|phi| (METHOD section 7). Angles of the current are
+measured from the *downwind* direction, positive to the right (clockwise). Directions are
+degrees true: wind *from*, current set *to*.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from windcur import constants as K
+
+
+def sind(deg):
+    """Sine of an angle in degrees."""
+    return np.sin(np.radians(deg))
+
+
+def cosd(deg):
+    """Cosine of an angle in degrees."""
+    return np.cos(np.radians(deg))
+
+
+def _sin_abs_lat(lat_deg):
+    return np.abs(sind(lat_deg))
+
+
+# --- Ekman current ----------------------------------------------------------------------
+
+
+def drag_coefficient(u10):
+    """Drag coefficient of the sea surface, eq. 9 (WAVEWATCH).
+
+    C_D = (0.8 + 0.065 U10) 10^-3
+
+    Parameters
+    ----------
+    u10 : numeric
+        Wind speed at 10 m above the sea [m/s].
+
+    Returns
+    -------
+    numeric
+        C_D [dimensionless].
+    """
+    return K.CD_A + K.CD_B * np.asarray(u10, dtype=float)  # eqn 9
+
+
+def friction_velocity(u10):
+    """Friction velocity U* = U10 sqrt(C_D), eq. 7 [m/s]; ``u10`` in [m/s]."""
+    u10 = np.asarray(u10, dtype=float)
+    return u10 * np.sqrt(drag_coefficient(u10))  # eqn 7
+
+
+def wind_stress(u10):
+    """Wind stress T = rho_a U*^2, eq. 6 [N/m^2 = Pa]; ``u10`` in [m/s]."""
+    return K.RHO_AIR * friction_velocity(u10) ** 2  # eqn 6
+
+
+def ekman_depth(u10, lat_deg, coefficient=K.EKMAN_DEPTH_RALPH_NIILER):
+    """Depth of the Ekman layer, eq. 13 (Ralph & Niiler 1999), or eq. 11 with ``coefficient=7.6``.
+
+    D_E = 7.12 U10 / sqrt(sin|phi|)
+
+    Parameters
+    ----------
+    u10 : numeric
+        Wind speed at 10 m [m/s].
+    lat_deg : numeric
+        Latitude [deg]; the sign is ignored.
+    coefficient : float
+        7.12 (eq. 13, the default) or 7.6 (eq. 11) [s].
+
+    Returns
+    -------
+    numeric
+        D_E [m].
+    """
+    return coefficient * np.asarray(u10, dtype=float) / np.sqrt(_sin_abs_lat(lat_deg))  # eqn 13
+
+
+def ekman_surface_speed(u10, lat_deg):
+    """Surface speed of the Ekman current, eq. 14.
+
+    V0 = sqrt(2) pi rho_a C_D U10^2 / (rho 2 omega sin|phi| D_E), with C_D from eq. 9 and D_E
+    from eq. 13. Zero wind gives zero current (the 0/0 at U10 = 0 is taken as its limit).
+
+    Parameters
+    ----------
+    u10 : numeric
+        Wind speed at 10 m [m/s].
+    lat_deg : numeric
+        Latitude [deg]; sin|phi| is used (METHOD section 7).
+
+    Returns
+    -------
+    numeric
+        V0 [m/s].
+    """
+    u10 = np.asarray(u10, dtype=float)
+    s = _sin_abs_lat(lat_deg)
+    d_e = ekman_depth(u10, lat_deg)
+    num = np.sqrt(2.0) * np.pi * K.RHO_AIR * drag_coefficient(u10) * u10**2
+    den = K.RHO_WATER * 2.0 * K.OMEGA * s * d_e
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v0 = np.where(den > 0, num / np.where(den > 0, den, 1.0), 0.0)  # eqn 14
+    return v0[()] if v0.ndim == 0 else v0
+
+
+def ekman_at_depth(v0, d_e, z):
+    """Speed and turning of the Ekman current at a depth, eq. 3 with a = pi / D_E (eqs. 5, 10).
+
+    At depth z the speed is V0 exp(-a z) and the direction turns a z radians further to the
+    right of the surface current in the northern hemisphere (to the left in the southern).
+
+    Parameters
+    ----------
+    v0 : numeric
+        Surface Ekman speed [m/s], eq. 14.
+    d_e : numeric
+        Ekman layer depth [m], eq. 13.
+    z : numeric
+        Depth below the surface, >= 0 [m].
+
+    Returns
+    -------
+    speed : numeric
+        Ekman speed at depth z [m/s].
+    turn_deg : numeric
+        Extra turning from the surface direction [deg], to be applied to the right in the north.
+    """
+    v0 = np.asarray(v0, dtype=float)
+    d_e = np.asarray(d_e, dtype=float)
+    z = np.asarray(z, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        az = np.where(d_e > 0, np.pi * z / np.where(d_e > 0, d_e, 1.0), 0.0)  # a z, a = pi/D_E
+    speed = v0 * np.exp(-az)  # eqn 3
+    return speed, np.degrees(az)
+
+
+def handbook_speed(u10, lat_deg):
+    """The handbook rule the paper replaces, eq. 1: V0 = 0.0127 U10 / sqrt(sin|phi|) [m/s].
+
+    Valid for |phi| >= 10 deg; the paper finds it overestimates about twice. ``u10`` in [m/s],
+    ``lat_deg`` in [deg].
+    """
+    return K.HANDBOOK_COEFF * np.asarray(u10, dtype=float) / np.sqrt(_sin_abs_lat(lat_deg))  # eqn 1
+
+
+# --- Wave (Stokes) current --------------------------------------------------------------
+
+
+def deep_water_wavelength(period_s):
+    """Deep-water wavelength lambda = g T^2 / (2 pi) [m] from the wave period T [s]."""
+    return K.G * np.asarray(period_s, dtype=float) ** 2 / (2.0 * np.pi)
+
+
+def wave_current_stokes(height_m, wavelength_m, z=0.0):
+    """Wave (Stokes drift) current, eq. 15 written correctly (METHOD section 3).
+
+    As printed, eq. 15 lacks the wavenumber; the dimensionally correct deep-water form is
+
+        V = (pi h / lambda)^2 sqrt(g lambda / (2 pi)) exp(-4 pi |Z| / lambda)
+
+    Parameters
+    ----------
+    height_m : numeric
+        Wave height h [m].
+    wavelength_m : numeric
+        Wavelength lambda [m], > 0.
+    z : numeric
+        Depth below the surface Z [m]; the sign is ignored.
+
+    Returns
+    -------
+    numeric
+        Wave current, downwind [m/s].
+    """
+    h = np.asarray(height_m, dtype=float)
+    lam = np.asarray(wavelength_m, dtype=float)
+    surface = (np.pi * h / lam) ** 2 * np.sqrt(K.G * lam / (2.0 * np.pi))  # eqn 15 (corrected)
+    return surface * np.exp(-4.0 * np.pi * np.abs(np.asarray(z, dtype=float)) / lam)
+
+
+def wave_current_stokes_mean(height_m, wavelength_m, draught_m):
+    """Mean of the eq. 15 wave current over a hull of draught d (METHOD section 7).
+
+        V_mean = V(0) (lambda / (4 pi d)) (1 - exp(-4 pi d / lambda)),   V(0) from eq. 15
+
+    which tends to V(0) as d -> 0.
+
+    Parameters
+    ----------
+    height_m, wavelength_m : numeric
+        Wave height h and wavelength lambda [m].
+    draught_m : numeric
+        Draught d, >= 0 [m].
+
+    Returns
+    -------
+    numeric
+        Mean wave current over 0..d [m/s].
+    """
+    lam = np.asarray(wavelength_m, dtype=float)
+    k4d = 4.0 * np.pi * np.asarray(draught_m, dtype=float) / lam
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factor = np.where(k4d > 1e-12, -np.expm1(-k4d) / np.where(k4d > 1e-12, k4d, 1.0), 1.0)
+    return wave_current_stokes(height_m, lam) * factor
+
+
+def wave_current_empirical(height_m):
+    """Empirical wave current, eq. 16: V = 0.115 h^0.656 [m/s], h in [m]; a surface figure."""
+    h = np.asarray(height_m, dtype=float)
+    return K.WAVE_EMPIRICAL_COEFF * h**K.WAVE_EMPIRICAL_EXPONENT  # eqn 16
+
+
+def wave_current_calibrated(u10):
+    """Wave current that the paper's Tables 1-2 imply for its ship of 8 m draught.
+
+    Not a formula of the paper: METHOD section 6 shows that no standard wave-height law put
+    through eq. 15 or 16 reproduces the tables, and that these figures do
+
+        U10 [m/s]   10      15      20      25
+        Vw  [m/s]   0.0098  0.0134  0.1297  0.301
+
+    Interpolated linearly in U10 between them; outside 10-25 m/s (an extrapolation, flagged by
+    the caller) it falls linearly to zero at U10 = 0 below 10 m/s and continues the 20-25 m/s
+    slope above 25 m/s.
+
+    Parameters
+    ----------
+    u10 : numeric
+        Wind speed at 10 m [m/s].
+
+    Returns
+    -------
+    speed : numeric
+        Wave current, downwind [m/s].
+    extrapolated : bool or ndarray of bool
+        True where U10 lies outside 10-25 m/s.
+    """
+    u = np.asarray(u10, dtype=float)
+    xs = np.asarray(K.CALIBRATION_WIND_MS)
+    ys = np.asarray(K.CALIBRATION_WAVE_CURRENT_MS)
+    inside = np.interp(u, xs, ys)
+    below = ys[0] * u / xs[0]
+    above = ys[-1] + (u - xs[-1]) * (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
+    speed = np.where(u < xs[0], below, np.where(u > xs[-1], above, inside))
+    extrapolated = (u < xs[0]) | (u > xs[-1])
+    if speed.ndim == 0:
+        return speed[()], bool(extrapolated)
+    return speed, extrapolated
+
+
+# --- Deflection and the summed current ------------------------------------------------
+
+
+def deflection_maximenko_niiler(lat_deg):
+    """Deflection gamma between the downwind direction and the Ekman current (Fig. 1).
+
+    Fig. 1 of the paper (Stewart, after Maximenko & Niiler's drifters at 15 m) is not in the
+    text; METHOD section 4 gives the values that reproduce Tables 1-2: 58, 48, 45 deg at 25, 30,
+    35 deg latitude, linear in between, held at 58 deg equatorward of 25 deg and at 45 deg
+    poleward of 35 deg (an assumption the caller flags).
+
+    Parameters
+    ----------
+    lat_deg : numeric
+        Latitude [deg]; the magnitude is the same in both hemispheres.
+
+    Returns
+    -------
+    gamma_deg : numeric
+        Magnitude of the deflection [deg]; to the right in the north, to the left in the south.
+    assumed : bool or ndarray of bool
+        True where |phi| lies outside the 25-35 deg of the published figures.
+    """
+    a = np.abs(np.asarray(lat_deg, dtype=float))
+    lo, hi = K.DEFLECTION_LATITUDES_DEG[0], K.DEFLECTION_LATITUDES_DEG[-1]
+    gamma = np.interp(a, K.DEFLECTION_LATITUDES_DEG, K.DEFLECTION_GAMMA_DEG)
+    assumed = (a < lo) | (a > hi)
+    if np.ndim(gamma) == 0:
+        return float(gamma), bool(assumed)
+    return gamma, assumed
+
+
+def summed_speed(v_wave, v_ekman, gamma_deg):
+    """Speed of the summed wind current, eq. 17.
+
+    V = sqrt(Vw^2 + V0^2 + 2 Vw V0 cos(gamma))
+
+    Parameters
+    ----------
+    v_wave : numeric
+        Wave current, downwind [any speed unit].
+    v_ekman : numeric
+        Ekman current [same unit].
+    gamma_deg : numeric
+        Angle between the two [deg].
+
+    Returns
+    -------
+    numeric
+        Summed speed [same unit].
+    """
+    vw = np.asarray(v_wave, dtype=float)
+    v0 = np.asarray(v_ekman, dtype=float)
+    return np.sqrt(vw**2 + v0**2 + 2.0 * vw * v0 * cosd(gamma_deg))  # eqn 17
+
+
+def summed_angle(v_wave, v_ekman, gamma_deg):
+    """Angle theta of the summed current from the downwind direction, eq. 18 corrected.
+
+    As printed, theta = asin(V0 sin(gamma) / V_wave) is a typo (the ratio exceeds 1 in 11 of the
+    12 cells of Table 2). The law of sines with the *summed* speed V of eq. 17 reproduces the
+    table; it is computed without domain trouble as
+
+        theta = atan2(V0 sin(gamma), Vw + V0 cos(gamma))
+
+    Parameters
+    ----------
+    v_wave, v_ekman : numeric
+        Wave and Ekman speeds [same unit].
+    gamma_deg : numeric
+        Angle of the Ekman current from downwind [deg], signed.
+
+    Returns
+    -------
+    numeric
+        theta [deg], on the same side as gamma; 0 when both speeds are zero.
+    """
+    vw = np.asarray(v_wave, dtype=float)
+    v0 = np.asarray(v_ekman, dtype=float)
+    return np.degrees(np.arctan2(v0 * sind(gamma_deg), vw + v0 * cosd(gamma_deg)))  # eqn 18
+
+
+def hemisphere_side(lat_deg):
+    """+1 in the northern hemisphere (deflection to the right), -1 in the southern."""
+    return np.where(np.asarray(lat_deg, dtype=float) < 0, -1.0, 1.0)
+
+
+def set_from_wind(wind_from_deg, theta_signed_deg):
+    """Set of the current (where the water goes) from the wind direction (where it comes from).
+
+    set = (wind_from + 180 + theta) mod 360, theta signed: positive to the right of downwind.
+
+    Returns
+    -------
+    numeric
+        Set [deg true], in [0, 360).
+    """
+    s = np.mod(np.asarray(wind_from_deg, dtype=float) + 180.0 + theta_signed_deg, 360.0)
+    return np.where(s >= 360.0, 0.0, s)  # mod of a tiny negative can round up to 360
