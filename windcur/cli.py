@@ -50,6 +50,8 @@ class Number(click.ParamType):
 
     def _one(self, text, param, ctx):
         try:
+            if "_" in str(text):
+                raise ValueError(text)
             x = float(text)
         except (TypeError, ValueError):
             self.fail(f"{str(text)!r} is not a number: expected {self.what}", param, ctx)
@@ -246,8 +248,8 @@ def current(lat, wind, wind_unit, wind_from, wave_height, wave_period, wave_curr
 
     u10 = wind * MS_PER_KN if wind_unit == "kn" else wind
     vw = None if wave_current is None else wave_current * MS_PER_KN
-    kw = dict(wave_height_m=wave_height, wave_period_s=wave_period, wave_current_ms=vw,
-              deflection_deg=deflection)
+    kw = {"wave_height_m": wave_height, "wave_period_s": wave_period, "wave_current_ms": vw,
+              "deflection_deg": deflection}
     surface = wind_current(lat, u10, **kw)
     profile = wind_current(lat, u10, depth_m=depth, **kw) if depth else None
     query = {"latitude_deg": lat, "wind_speed_ms": u10, "wave_height_m": wave_height,
@@ -287,3 +289,182 @@ def table(lats, winds, wind_unit, deflection, form, output):
     form = resolve_format(form, output, ("table", "json", "csv", "tsv"))
     with sink(output) as stream:
         write_table(rec, stream, form)
+
+
+# --- windcur eta-error -------------------------------------------------------------------
+
+
+@cli.command("eta-error")
+@click.option("--distance", type=SPEED, required=True, help="Passage length, nautical miles (the paper: 3174).")
+@click.option("--speed", type=SPEED, required=True, help="Speed through the water, kn (the paper: 15).")
+@click.option("--lat", "lats", type=LatitudeList(min_abs=10.0), default="25,30,35", show_default=True,
+              help="Latitudes of the passage; the summed current is averaged over them.")
+@click.option("--wind", "winds", type=NumberList(0, None, what="wind speeds ≥ 0, comma-separated", metavar="U10[,...]"),
+              default="10,15,20,25", show_default=True, help="Wind speeds U10, comma-separated.")
+@WIND_UNIT
+@click.option("--deflection", type=DEFLECTION, help="Deflection γ, degrees (default: Fig. 1 by latitude).")
+@output_options(("table", "json", "csv", "tsv"))
+def eta_error(distance, speed, lats, winds, wind_unit, deflection, form, output):
+    """ETA error of an unaccounted wind current, the way the paper's Table 3 has it.
+
+    The summed current (ship of 8 m draught) is averaged over the latitudes and taken as fully
+    following the ship: error = D/V - D/(V + c), in hours, positive when the ship arrives early.
+    Example (Table 3): windcur eta-error --distance 3174 --speed 15
+    """
+    import numpy as np
+
+    from windcur.model import wind_current
+    from windcur.navigation import eta_error_following
+    from windcur.report import nums, write_sweep
+
+    u = np.asarray(winds) * (MS_PER_KN if wind_unit == "kn" else 1.0)
+    r = wind_current(np.asarray(lats)[:, None], u[None, :], deflection_deg=deflection)
+    c = r.speed_kn.mean(axis=0)
+    err = eta_error_following(distance, speed, c)
+    rec = {"distance_nm": distance, "speed_kn": speed, "latitudes_deg": lats,
+           "wind_speeds_ms": nums(u, 3), "mean_current_kn": nums(c, 4),
+           "time_planned_h": round(distance / speed, 3),
+           "time_corrected_h": nums(distance / (speed + c), 3), "eta_error_h": nums(err, 3),
+           "note": "Current averaged over the latitudes and taken as fully following the ship, as in "
+                   "the paper's Table 3; on a real route only the along-track part helps: see windcur route."}
+    form = resolve_format(form, output, ("table", "json", "csv", "tsv"))
+    with sink(output) as stream:
+        write_sweep(rec, stream, form)
+
+
+# --- windcur route -----------------------------------------------------------------------
+
+
+class IsoTime(click.ParamType):
+    name = "ISO8601"
+
+    def convert(self, value, param, ctx):
+        from windcur.schedule import parse_time
+
+        try:
+            return parse_time(str(value))
+        except ValueError:
+            self.fail(f"{value!r} is not an ISO 8601 time with a zone: expected e.g. "
+                      "2027-03-01T06:00Z or 2027-03-01T08:00+02:00", param, ctx)
+
+
+ROUTE_FORMATS = ("table", "csv", "tsv", "json", "ndjson")
+
+
+def _expand(paths):
+    """Route files in order: files as given, directories as their route files (sorted), '-'.
+
+    Yields (path, error text or None)."""
+    import os
+
+    from windcur.routes import ROUTE_EXTENSIONS
+
+    for p in paths:
+        if p != "-" and os.path.isdir(p):
+            files = sorted(f for f in os.listdir(p)
+                           if os.path.splitext(f)[1].lower() in ROUTE_EXTENSIONS
+                           and os.path.isfile(os.path.join(p, f)))
+            if not files:
+                yield p, (f"{p}: is a directory with no route files: expected *.csv, *.gpx, "
+                          "*.geojson or *.json inside")
+            for f in files:
+                yield os.path.join(p, f), None
+        else:
+            yield p, None
+
+
+@cli.command()
+@click.argument("routes", nargs=-1, required=True, metavar="ROUTE...")
+@click.option("--speed", type=SPEED, help="Speed through the water, kn (required unless the route gives "
+                                          "one, as OpenCPN's planned speed).")
+@click.option("--depart", type=IsoTime(), help="Departure time, ISO 8601 with a zone; times print in UTC.")
+@click.option("--draught", type=Number(0, 100, what="a draught in metres, 0-100", metavar="M"),
+              default=8.0, show_default=True,
+              help="Draught, m: the eq. 15 wave current is averaged over it; the Ekman part is taken at "
+                   "the surface and the paper-table calibration is for 8 m (flagged otherwise).")
+@click.option("--max-leg", type=SPEED, default=60.0, show_default=True,
+              help="Split legs longer than this (nm) into equal segments along the geodesic.")
+@click.option("--wind", type=WIND, help="Wind speed U10 for the whole route (m/s; see --wind-unit).")
+@WIND_UNIT
+@click.option("--wind-from", type=DIRECTION, help="Direction the wind blows FROM, degrees true.")
+@click.option("--wave-height", type=HEIGHT, help="Wave height, m, for the whole route.")
+@click.option("--wave-period", type=PERIOD, help="Wave period, s, for the whole route.")
+@click.option("--current-set", type=DIRECTION, help="Background current set (where it goes), °T, "
+                                                     "from pilot charts: added to the wind current.")
+@click.option("--current-drift", type=DRIFT, help="Background current drift, kn.")
+@click.option("--deflection", type=DEFLECTION, help="Deflection γ, degrees (default: Fig. 1 by latitude).")
+@click.option("--schedule", type=click.Path(dir_okay=False), help="Wind/wave schedule CSV: rows from a "
+              "'time' (ISO 8601) or a 'leg' (1-based), each until the next.")
+@click.option("--sweep-wind", type=NumberList(0, None, what="wind speeds ≥ 0, comma-separated",
+                                              metavar="U10[,...]"),
+              help="ETA error for each of these constant wind speeds (with --wind-from), as Table 3.")
+@click.option("--input-format", type=click.Choice(("csv", "gpx", "geojson")),
+              help="Format of the routes when it cannot be told from the extension (stdin).")
+@click.option("--summary-only", is_flag=True, help="Print only the summary across routes.")
+@click.option("-q", "--quiet", is_flag=True, help="Do not print warnings.")
+@output_options(ROUTE_FORMATS)
+def route(routes, speed, depart, draught, max_leg, wind, wind_unit, wind_from, wave_height, wave_period,
+          current_set, current_drift, deflection, schedule, sweep_wind, input_format, summary_only,
+          quiet, form, output):
+    """Set and drift, course to steer, speed over ground and ETA error along routes.
+
+    ROUTE is a CSV (lat, lon, optional name and condition columns), a GPX route, a GeoJSON
+    LineString, a directory of them, or - for stdin. Conditions come from --wind/--wind-from for
+    the whole route, or --schedule, or the route's own columns (most specific first).
+
+    Example: windcur route sample_routes/gibraltar-anegada.csv --speed 15 --wind 15 --wind-from 60
+    """
+    if schedule and (wind is not None or sweep_wind):
+        raise click.UsageError("--schedule cannot be combined with --wind or --sweep-wind")
+    if sweep_wind and wind is not None:
+        raise click.UsageError("--sweep-wind replaces --wind: give one of them")
+    if sweep_wind and wind_from is None:
+        raise click.UsageError("--sweep-wind needs --wind-from: the direction the wind blows from")
+    if (current_set is None) != (current_drift is None):
+        raise click.UsageError("--current-set and --current-drift go together: give both")
+    if routes.count("-") > 1:
+        raise click.UsageError("'-' (stdin) can be given only once")
+    if summary_only and sweep_wind:
+        raise click.UsageError("--summary-only and --sweep-wind cannot be combined")
+
+    from windcur.passage import Conditions, Ship
+    from windcur.route_run import NothingSucceeded, run_routes
+
+    k = MS_PER_KN if wind_unit == "kn" else 1.0
+    cond = Conditions(wind_speed_ms=None if wind is None else wind * k, wind_from_deg=wind_from,
+                      wave_height_m=wave_height, wave_period_s=wave_period,
+                      current_set_deg=current_set, current_drift_kn=current_drift,
+                      deflection_deg=deflection)
+    form = resolve_format(form, output, ROUTE_FORMATS)
+    sched = None
+    if schedule:
+        from windcur.schedule import read_schedule
+
+        sched = read_schedule(schedule)
+        _warn(sched.warnings, quiet)
+    inputs = list(_expand(routes))
+    sweep = None if not sweep_wind else [w * k for w in sweep_wind]
+    try:
+        with sink(output) as stream:
+            status = run_routes(inputs, stream, form, speed=speed, draught=draught, depart=depart,
+                                conditions=cond, schedule=sched, max_leg=max_leg, sweep=sweep,
+                                input_format=input_format, summary_only=summary_only,
+                                warn=lambda ws: _warn(ws, quiet), error=_error,
+                                progress=_progress_wanted(len(inputs)), ship_cls=Ship)
+    except NothingSucceeded as e:
+        return int(e.status)
+    return status
+
+
+def _warn(warnings, quiet):
+    if not quiet:
+        for w in warnings:
+            click.echo(f"Warning: {w}", err=True)
+
+
+def _error(text):
+    click.echo(f"Error: {text}", err=True)
+
+
+def _progress_wanted(n):
+    return n > 3 and sys.stderr.isatty()

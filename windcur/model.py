@@ -23,7 +23,8 @@ WAVE_GIVEN, WAVE_STOKES, WAVE_EMPIRICAL, WAVE_CALIBRATION = range(4)
 FLAGS = (
     ("gamma-held", "deflection outside the 25-35 deg of Fig. 1: held at 58 deg (10-25) or 45 deg (>35)"),
     ("gamma-user", "deflection gamma given by the user, not taken from Fig. 1"),
-    ("wave-calibration", "wave current from the calibration implied by the paper's Tables 1-2"),
+    ("wave-calibration", ("wave current from the calibration implied by the paper's Tables 1-2: "
+                         "the figure for its ship of 8 m draught, not depth-resolved")),
     ("wave-calibration-extrapolated", "wind outside the 10-25 m/s of the wave calibration"),
     ("wave-calibration-draught", "wave calibration is for the paper's 8 m draught, not this one"),
     ("wave-surface-figure", "wave current is a surface figure, not attenuated with depth"),
@@ -142,7 +143,7 @@ def wind_current(
 
     v_ek, turn = P.ekman_at_depth(v0, d_e, depth)  # eqn 3
     side = P.hemisphere_side(lat)
-    ekman_angle = side * (gamma + turn)
+    ekman_angle = side * (np.mod(gamma + turn + 180.0, 360.0) - 180.0)
 
     cal, extrap = P.wave_current_calibrated(u)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -174,7 +175,7 @@ def wind_current(
         flags = flags | np.where(is_cal & off_draught, WAVE_CAL_DRAUGHT, 0)
         surface_only = (source == WAVE_GIVEN) | (source == WAVE_EMPIRICAL)
     else:
-        surface_only = (source != WAVE_STOKES) & (depth > 0)
+        surface_only = ((source == WAVE_GIVEN) | (source == WAVE_EMPIRICAL)) & (depth > 0)
     flags = flags | np.where(surface_only, WAVE_SURFACE, 0)
 
     speed = P.summed_speed(vw, v_ek, ekman_angle)  # eqn 17

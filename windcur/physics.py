@@ -142,8 +142,11 @@ def ekman_at_depth(v0, d_e, z):
     v0 = np.asarray(v0, dtype=float)
     d_e = np.asarray(d_e, dtype=float)
     z = np.asarray(z, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         az = np.where(d_e > 0, np.pi * z / np.where(d_e > 0, d_e, 1.0), 0.0)  # a z, a = pi/D_E
+    # Past a z = 800 the speed exp(-a z) is 0 in float64 and its direction is moot; the cap keeps
+    # the turning finite when D_E is vanishingly small (a wind of ~1e-300 m/s).
+    az = np.minimum(az, 800.0)
     speed = v0 * np.exp(-az)  # eqn 3
     return speed, np.degrees(az)
 

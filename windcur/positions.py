@@ -40,6 +40,8 @@ def parse_angle(text: str, kind: str) -> float:
     letters, _, example = _KINDS[kind]
     s = str(text)
     try:
+        if "_" in s:
+            raise ValueError(s)  # float() accepts 1_0; a position does not
         value = float(s)
     except ValueError:
         pass

@@ -45,7 +45,7 @@ class Column:
     ``kind`` is ``"int"``, ``"str"`` or an int number of decimals for floats (NaN -> empty).
     """
 
-    __slots__ = ("name", "values", "kind")
+    __slots__ = ("kind", "name", "values")
 
     def __init__(self, name, values, kind):
         self.name, self.values, self.kind = name, values, kind
@@ -153,7 +153,7 @@ def console(stream, width=None):
     from rich.console import Console
 
     isatty = hasattr(stream, "isatty") and stream.isatty()
-    return Console(file=stream, width=width or (None if isatty else 120), soft_wrap=False,
+    return Console(file=stream, width=width or (None if isatty else 132), soft_wrap=False,
                    force_terminal=None if isatty else False, highlight=False)
 
 
@@ -178,7 +178,7 @@ def current_record(query, surface, profile=None, wind_from_deg=None):
     the surface; ``profile`` the one at the depths asked for, with ``query['depths_m']``.
     """
     from windcur.model import WAVE_SOURCES, flag_codes, flag_notes
-    from windcur.physics import set_from_wind, wind_stress, friction_velocity
+    from windcur.physics import friction_velocity, set_from_wind, wind_stress
 
     u = query["wind_speed_ms"]
     mask = int(surface.flags)
@@ -352,3 +352,320 @@ def write_table(rec, stream, form):
               "wave current from the paper-table calibration; angles to the right in the north, "
               "to the left in the south.[/dim]")
     _print_flags(con, rec["flag_notes"])
+
+
+# --- `windcur route` ---------------------------------------------------------------------
+
+# (output name, passage column, kind): kind is "int", "str" or a number of decimals.
+SEGMENT_COLUMNS = (
+    ("leg", "leg", "int"),
+    ("segment", "segment", "int"),
+    ("from", "from", "str"),
+    ("to", "to", "str"),
+    ("distance_nm", "distance_nm", 3),
+    ("course_deg", "course_deg", 2),
+    ("mid_lat_deg", "mid_lat_deg", 5),
+    ("mid_lon_deg", "mid_lon_deg", 5),
+    ("wind_speed_ms", "wind_speed_ms", 2),
+    ("wind_from_deg", "wind_from_deg", 1),
+    ("wave_height_m", "wave_height_m", 2),
+    ("wave_period_s", "wave_period_s", 2),
+    ("wave_current_source", "wave_current_source", "str"),
+    ("wave_current_kn", "wave_speed_kn", 4),
+    ("ekman_speed_kn", "ekman_speed_kn", 4),
+    ("set_deg", "set_deg", 2),
+    ("drift_kn", "drift_kn", 4),
+    ("current_set_deg", "current_set_deg", 1),
+    ("current_drift_kn", "current_drift_kn", 3),
+    ("total_set_deg", "total_set_deg", 2),
+    ("total_drift_kn", "total_drift_kn", 4),
+    ("along_kn", "along_kn", 4),
+    ("cross_kn", "cross_kn", 4),
+    ("cts_deg", "cts_deg", 2),
+    ("sog_kn", "sog_kn", 4),
+    ("time_h", "time_h", 4),
+    ("eta", None, "str"),
+    ("dr_offset_nm", "dr_offset_nm", 3),
+    ("flags", "flags", "str"),
+)
+
+SUMMARY_DIGITS = {"speed_kn": 3, "draught_m": 2, "distance_nm": 2, "time_planned_h": 3,
+                  "time_corrected_h": 3, "eta_error_h": 3, "eta_error_along_h": 3,
+                  "eta_error_cross_h": 3, "mean_along_current_kn": 4, "max_dr_offset_nm": 3}
+
+
+def _flag_strings(mask):
+    from windcur.model import flag_codes
+
+    mask = np.asarray(mask)
+    uniq, inv = np.unique(mask, return_inverse=True)
+    texts = np.array([";".join(flag_codes(int(u))) for u in uniq], dtype=object)
+    return texts[inv.ravel()].tolist()
+
+
+def segment_columns(p, with_route=True):
+    """The per-segment output columns of a :class:`~windcur.passage.Passage`."""
+    from windcur.model import WAVE_SOURCES
+    from windcur.passage import eta_strings
+
+    s = p.seg
+    cols = [Column("route", p.route.name, "str")] if with_route else []
+    for name, key, kind in SEGMENT_COLUMNS:
+        if name == "eta":
+            values = eta_strings(p.ship.depart, s["elapsed_h"]).tolist() if p.ship.depart else ""
+        elif name == "wave_current_source":
+            values = np.array(WAVE_SOURCES, dtype=object)[s[key]].tolist()
+        elif name == "flags":
+            values = _flag_strings(s[key])
+        else:
+            values = s[key]
+        cols.append(Column(name, values, kind))
+    return cols
+
+
+def _records(cols):
+    """Dicts (one per row) from columns, numbers rounded, NaN -> None, empty strings -> None."""
+    n = next((len(c.values) for c in cols if not isinstance(c.values, str)), 0)
+    lists = []
+    for c in cols:
+        if isinstance(c.values, str):
+            lists.append([c.values or None] * n)
+        elif c.kind == "int":
+            lists.append(np.asarray(c.values).astype(int).tolist())
+        elif c.kind == "str":
+            lists.append([v if v != "" else None for v in c.values])
+        else:
+            lists.append(nums(c.values, c.kind))
+    names = [c.name for c in cols]
+    return [dict(zip(names, row)) for row in zip(*lists)]
+
+
+def summary_record(p):
+    s = dict(p.summary)
+    for k, d in SUMMARY_DIGITS.items():
+        s[k] = num(s[k], d)
+    return s
+
+
+def passage_record(p):
+    """The JSON object of one route: route, segments, summary."""
+    r = p.route
+    return {
+        "route": {"name": r.name, "source": r.source, "waypoints": len(r.lat), "legs": r.legs,
+                  "speed_kn": p.ship.speed_kn, "draught_m": p.ship.draught_m,
+                  "max_leg_nm": p.max_leg_nm,
+                  "depart": p.summary["depart"]},
+        "segments": _records(segment_columns(p, with_route=False)),
+        "summary": summary_record(p),
+        "warnings": list(p.warnings),
+    }
+
+
+def write_segments_delimited(p, stream, sep, header):
+    write_delimited(segment_columns(p), stream, sep=sep, header=header)
+
+
+def write_segments_ndjson(p, stream):
+    for rec in _records(segment_columns(p)):
+        stream.write(dumps({"type": "segment", **rec}) + "\n")
+    stream.write(dumps({"type": "summary", **summary_record(p)}) + "\n")
+
+
+def write_passage_table(p, stream):
+    from rich.panel import Panel
+    from rich.table import Table
+
+    con = console(stream)
+    s = p.seg
+    r = p.route
+    title = f"{r.name}: {r.legs} legs, {p.summary['distance_nm']:.1f} nm at {p.ship.speed_kn:g} kn"
+    from rich import box
+
+    t = Table(title=title, title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False)
+    heads = ("leg", "seg", "from → to", "dist\nnm", "course\n°T", "wind m/s\n@ from °T",
+             "set °T\n/ drift kn", "CTS\n°T", "SOG\nkn", "ETA\nUTC" if p.ship.depart else "elapsed\nh",
+             "DR off\nnm", "flags")
+    has_bg = bool(np.nan_to_num(s["current_drift_kn"]).any())
+    if p.ship.depart:
+        from windcur.passage import eta_strings
+
+        times = [e[5:].replace("T", " ") for e in eta_strings(p.ship.depart, s["elapsed_h"]).tolist()]
+    else:
+        times = [f"{h:.1f}" for h in s["elapsed_h"]]
+    flags = _flag_strings(s["flags"])
+    legend = set()
+    setcol = s["total_set_deg"] if has_bg else s["set_deg"]
+    driftcol = s["total_drift_kn"] if has_bg else s["drift_kn"]
+    rows, sections = [], []
+    last_leg = None
+    for i in range(len(s["leg"])):
+        leg = int(s["leg"][i])
+        first = leg != last_leg
+        sections.append(first and last_leg is not None)
+        last_leg = leg
+        codes = flags[i].split(";") if flags[i] else []
+        legend.update(codes)
+        rows.append((
+            str(leg) if first else "",
+            f"{int(s['segment'][i])}/{int(s['segments_in_leg'][i])}",
+            f"{s['from'][i]} → {s['to'][i]}" if first else "",
+            fmt(s["distance_nm"][i], 1), fmt(s["course_deg"][i], 1),
+            f"{fmt(s['wind_speed_ms'][i], 1)} @ {fmt(s['wind_from_deg'][i], 0):>3}",
+            f"{fmt(setcol[i], 0):>3} / {fmt(driftcol[i], 2)}",
+            fmt(s["cts_deg"][i], 1), fmt(s["sog_kn"][i], 2), times[i],
+            fmt(s["dr_offset_nm"][i], 2), " ".join(_short(c) for c in codes),
+        ))
+    widths = [max([len(x) for x in h.split("\n")] + [len(r[j]) for r in rows]) for j, h in enumerate(heads)]
+    # the names column takes what the numbers leave of the console width (3 cells a column)
+    room = con.width - sum(w for j, w in enumerate(widths) if j != 2) - 3 * len(heads)
+    name_width = max(12, min(widths[2], room))
+    for j, name in enumerate(heads):
+        if j == 2:
+            t.add_column(name, no_wrap=True, overflow="ellipsis", width=name_width)
+        elif name == "flags":
+            t.add_column(name, justify="left")
+        else:
+            t.add_column(name, justify="right", no_wrap=True, min_width=widths[j])
+    for row, section in zip(rows, sections):
+        if section:
+            t.add_section()
+        t.add_row(*row)
+    con.print(t)
+    if has_bg:
+        con.print("[dim]set and drift: wind current plus the background current given[/dim]")
+    sm = p.summary
+    lines = [
+        f"distance            {sm['distance_nm']:.1f} nm in {sm['legs']} legs, {sm['segments']} segments",
+        f"planned (DR) time   {sm['time_planned_h']:.2f} h  (distance / {sm['speed_kn']:g} kn through the water)",
+        f"corrected time      {sm['time_corrected_h']:.2f} h  (segment times at SOG)",
+        (f"ETA error           {sm['eta_error_h']:+.2f} h  ({'early' if sm['eta_error_h'] >= 0 else 'late'}"
+        f" if the current is not accounted for)"),
+        f"  along-track part  {sm['eta_error_along_h']:+.2f} h",
+        f"  cross-track part  {sm['eta_error_cross_h']:+.2f} h  (steering against the set)",
+        (f"largest DR offset   {sm['max_dr_offset_nm']:.2f} nm on leg {sm['max_dr_offset_leg']} "
+        f"segment {sm['max_dr_offset_segment']}"),
+    ]
+    if sm["depart"]:
+        lines += [f"departure           {sm['depart']}",
+                  f"ETA planned         {sm['eta_planned']}",
+                  f"ETA corrected       {sm['eta_corrected']}"]
+    con.print(Panel("\n".join(lines), title="Summary", title_align="left", expand=False))
+    from windcur.model import FLAGS
+
+    for code, note in FLAGS:
+        if code in legend:
+            con.print(f"[dim]{_short(code)} = {code}: {note}[/dim]")
+
+
+_SHORT = {"gamma-held": "γ", "gamma-user": "γu", "wave-calibration": "cal",
+          "wave-calibration-extrapolated": "cal+", "wave-calibration-draught": "cal-d",
+          "wave-surface-figure": "wsurf", "latitude-clamped": "lat10"}
+
+
+def _short(code):
+    return _SHORT.get(code, code)
+
+
+# --- batch summary -----------------------------------------------------------------------
+
+BATCH_COLUMNS = (("route", "str"), ("status", "str"), ("legs", "int"), ("distance_nm", 2),
+                 ("time_planned_h", 3), ("time_corrected_h", 3), ("eta_error_h", 3),
+                 ("eta_planned", "str"), ("eta_corrected", "str"), ("error", "str"))
+
+
+def batch_rows(results):
+    """One row per route: results are (route name, Passage or None, error text or None)."""
+    rows = []
+    for name, p, err in results:
+        if p is not None:
+            s = p.summary
+            rows.append({"route": name, "status": "ok", "legs": s["legs"],
+                         "distance_nm": num(s["distance_nm"], 2),
+                         "time_planned_h": num(s["time_planned_h"], 3),
+                         "time_corrected_h": num(s["time_corrected_h"], 3),
+                         "eta_error_h": num(s["eta_error_h"], 3),
+                         "eta_planned": s["eta_planned"], "eta_corrected": s["eta_corrected"],
+                         "error": None})
+        else:
+            rows.append({"route": name, "status": "error", "legs": None, "distance_nm": None,
+                         "time_planned_h": None, "time_corrected_h": None, "eta_error_h": None,
+                         "eta_planned": None, "eta_corrected": None, "error": err})
+    return rows
+
+
+def write_batch_summary(rows, stream, form):
+    if form == "json":
+        write_json(rows, stream)
+    elif form == "ndjson":
+        for r in rows:
+            stream.write(dumps({"type": "route-summary", **r}) + "\n")
+    elif form in ("csv", "tsv"):
+        cols = []
+        for name, kind in BATCH_COLUMNS:
+            vals = [r[name] for r in rows]
+            if kind == "int":
+                cols.append(Column(name, ["" if v is None else str(v) for v in vals], "str"))
+            elif kind == "str":
+                cols.append(Column(name, ["" if v is None else v for v in vals], "str"))
+            else:
+                cols.append(Column(name, [_nan(v) for v in vals], kind))
+        write_delimited(cols, stream, sep="," if form == "csv" else "\t")
+    else:
+        from rich.table import Table
+
+        con = console(stream)
+        t = Table(title="Routes", title_justify="left")
+        for name in ("route", "legs", "distance nm", "planned h", "corrected h", "ETA error h", "status"):
+            t.add_column(name, justify="left" if name in ("route", "status") else "right", overflow="fold")
+        for r in rows:
+            ok = r["status"] == "ok"
+            t.add_row(r["route"], str(r["legs"]) if ok else "—", fmt(r["distance_nm"], 1),
+                      fmt(r["time_planned_h"], 2), fmt(r["time_corrected_h"], 2),
+                      fmt(r["eta_error_h"], 2), "ok" if ok else f"[red]error[/red]: {r['error']}")
+        con.print(t)
+
+
+# --- ETA error sweeps (Table 3) ----------------------------------------------------------
+
+
+def write_sweep(rec, stream, form):
+    """ETA error by wind speed: ``rec`` has wind_speeds_ms, eta_error_h, time_corrected_h..."""
+    if form == "json":
+        write_json(rec, stream)
+        return
+    if form == "ndjson":
+        stream.write(dumps(rec) + "\n")
+        return
+    winds = rec["wind_speeds_ms"]
+    per_wind = [k for k in ("mean_current_kn", "time_corrected_h", "eta_error_h") if k in rec]
+    if form in ("csv", "tsv"):
+        fixed = [k for k in ("route", "distance_nm", "speed_kn", "wind_from_deg", "time_planned_h") if k in rec]
+        cols = []
+        for k in fixed:
+            v = rec[k]
+            cols.append(Column(k, [v] * len(winds), "str") if isinstance(v, str)
+                        else Column(k, [_nan(v)] * len(winds), 3))
+        cols.append(Column("wind_speed_ms", winds, 3))
+        for k in per_wind:
+            cols.append(Column(k, [_nan(v) for v in rec[k]], 4 if k == "mean_current_kn" else 3))
+        write_delimited(cols, stream, sep="," if form == "csv" else "\t")
+        return
+    from rich.table import Table
+
+    con = console(stream)
+    head = rec.get("route") or "Table 3 (idealised passage)"
+    t = Table(title=f"{head}: ETA error of an unaccounted wind current, {rec['distance_nm']:.0f} nm at "
+                    f"{rec['speed_kn']:g} kn", title_justify="left")
+    t.add_column("")
+    for w in winds:
+        t.add_column(f"U10 {w:g} m/s", justify="right")
+    labels = {"mean_current_kn": ("mean current along track, kn", 3),
+              "time_corrected_h": ("passage time, h", 1),
+              "eta_error_h": ("ETA error, h", 2)}
+    for k in per_wind:
+        label, d = labels[k]
+        t.add_row(label, *[fmt(v, d) for v in rec[k]])
+    con.print(t)
+    note = rec.get("note")
+    if note:
+        con.print(f"[dim]{note}[/dim]")

@@ -1,0 +1,346 @@
+"""The route computation: legs -> segments -> conditions -> wind current -> current triangle.
+
+Pure computation on arrays (pyproj's geodesics, the model, the triangle); it reads no files and
+prints nothing. For conditions that do not depend on time everything is one vectorised pass. A
+timed schedule makes a segment's conditions depend on when the ship gets there, which depends on
+the speed over ground before it: that is solved by a fixed-point iteration of the same
+vectorised pass over the whole route (O(N) per pass; it stops as soon as no segment changes its
+schedule row, usually after 2-3 passes).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from datetime import datetime, timezone
+
+import numpy as np
+
+from windcur import constants as K
+from windcur import geodesy
+from windcur.errors import ExitStatus, InfeasibleLeg, InputError, WindcurError
+from windcur.model import LAT_CLAMPED, WAVE_CAL_EXTRAP, wind_current
+from windcur.navigation import current_triangle, dr_offset
+
+FIELDS = ("wind_speed_ms", "wind_from_deg", "wave_height_m", "wave_period_s", "wave_current_kn",
+          "current_set_deg", "current_drift_kn")
+MAX_PASSES = 60
+
+
+class UsageProblem(WindcurError):
+    """A combination of options that cannot work (exit status 2)."""
+
+    exit_status = ExitStatus.USAGE_ERROR
+
+
+@dataclass(frozen=True)
+class Ship:
+    speed_kn: float  #: speed through the water [kn]
+    draught_m: float = K.CALIBRATION_DRAUGHT_M  #: [m]
+    depart: datetime | None = None  #: aware datetime
+
+
+@dataclass(frozen=True)
+class Conditions:
+    """Conditions for the whole route (from the command line); None = not given."""
+
+    wind_speed_ms: float | None = None
+    wind_from_deg: float | None = None
+    wave_height_m: float | None = None
+    wave_period_s: float | None = None
+    wave_current_kn: float | None = None
+    current_set_deg: float | None = None
+    current_drift_kn: float | None = None
+    deflection_deg: float | None = None
+
+
+@dataclass
+class Passage:
+    route: object  #: the windcur.routes.Route
+    ship: Ship
+    max_leg_nm: float
+    seg: dict  #: column name -> per-segment array
+    summary: dict
+    warnings: list = field(default_factory=list)
+
+
+def _wrap360(a):
+    a = np.mod(a, 360.0)
+    return np.where(a >= 360.0, 0.0, a)
+
+
+def _legs_text(legs):
+    """'leg 3' / 'legs 3, 5-7' from 0-based leg indices."""
+    legs = sorted({int(x) + 1 for x in legs})
+    parts, i = [], 0
+    while i < len(legs):
+        j = i
+        while j + 1 < len(legs) and legs[j + 1] == legs[j] + 1:
+            j += 1
+        parts.append(str(legs[i]) if i == j else f"{legs[i]}-{legs[j]}")
+        i = j + 1
+    return ("leg " if len(legs) == 1 else "legs ") + ", ".join(parts)
+
+
+def _layer(n, conditions, route, segs, schedule=None, rows=None):
+    """Per-segment condition arrays: command line, overlaid by the schedule row, overlaid by the
+    route's own columns for the leg (the most specific source wins, cell by cell)."""
+    out = {}
+    wp = dict(route.conditions)
+    if "wind_speed_kn" in wp:
+        kn = wp.pop("wind_speed_kn") * K.MS_PER_KN
+        wp["wind_speed_ms"] = np.where(np.isnan(wp["wind_speed_ms"]), kn, wp["wind_speed_ms"]) \
+            if "wind_speed_ms" in wp else kn
+    for f in FIELDS:
+        v = getattr(conditions, f)
+        arr = np.full(n, np.nan if v is None else float(v))
+        if schedule is not None and f in schedule.fields:
+            s = schedule.fields[f][rows]
+            arr = np.where(np.isnan(s), arr, s)
+        if f in wp:
+            w = wp[f][segs.leg]
+            arr = np.where(np.isnan(w), arr, w)
+        out[f] = arr
+    return out
+
+
+def _evaluate(segs, cond, ship, deflection):
+    """Wind current, background current, total and the triangle for every segment."""
+    lat = segs.mid_lat_deg
+    near = np.abs(lat) < K.MIN_ABS_LATITUDE_DEG
+    lat_eval = np.where(near, np.where(lat < 0, -K.MIN_ABS_LATITUDE_DEG, K.MIN_ABS_LATITUDE_DEG), lat)
+    wc = wind_current(lat_eval, cond["wind_speed_ms"], wave_height_m=cond["wave_height_m"],
+                      wave_period_s=cond["wave_period_s"],
+                      wave_current_ms=cond["wave_current_kn"] * K.MS_PER_KN,
+                      draught_m=ship.draught_m, deflection_deg=deflection)
+    wind_set = wc.set_deg(cond["wind_from_deg"])
+    wind_drift = wc.speed_kn
+    bg_drift = np.nan_to_num(cond["current_drift_kn"], nan=0.0)
+    bg_set = np.nan_to_num(cond["current_set_deg"], nan=0.0)
+    east = wind_drift * np.sin(np.radians(wind_set)) + bg_drift * np.sin(np.radians(bg_set))
+    north = wind_drift * np.cos(np.radians(wind_set)) + bg_drift * np.cos(np.radians(bg_set))
+    total_drift = np.hypot(east, north)
+    total_set = np.where(total_drift > 0, _wrap360(np.degrees(np.arctan2(east, north))), wind_set)
+    tri = current_triangle(segs.course_deg, ship.speed_kn, total_set, total_drift)
+    return {
+        "wc": wc,
+        "flags": wc.flags | np.where(near, LAT_CLAMPED, 0),
+        "set_deg": wind_set,
+        "drift_kn": wind_drift,
+        "total_set_deg": total_set,
+        "total_drift_kn": total_drift,
+        "tri": tri,
+    }
+
+
+def plan(route, ship: Ship, conditions: Conditions, schedule=None, max_leg_nm=60.0) -> Passage:
+    """Set and drift, course to steer, speed over ground and times for every segment of a route.
+
+    Raises
+    ------
+    InputError
+        A schedule that does not fit the route (a leg that does not exist, a first row after the
+        departure), or a segment left without wind.
+    InfeasibleLeg
+        A segment whose track the ship cannot hold against the current.
+    """
+    segs = geodesy.split(route.lat, route.lon, max_leg_nm)
+    n = len(segs.leg)
+    dist = segs.distance_nm
+    vs = ship.speed_kn
+    rows = None
+    if schedule is not None:
+        rows = _schedule_rows(schedule, route, segs, ship, dist / vs)
+
+    cond = _layer(n, conditions, route, segs, schedule, rows)
+    _require_wind(cond, route, segs, schedule)
+    res = _evaluate(segs, cond, ship, conditions.deflection_deg)
+    warnings = []
+    if schedule is not None and schedule.kind == "time":
+        t0 = ship.depart.timestamp()
+        for _ in range(MAX_PASSES):
+            hours = np.where(res["tri"].feasible, dist / np.where(res["tri"].feasible, res["tri"].sog_kn, 1.0),
+                             dist / vs)
+            start = np.concatenate(([0.0], np.cumsum(hours)[:-1]))
+            new_rows = np.searchsorted(schedule.keys, t0 + (start + hours / 2) * 3600.0, side="right") - 1
+            if np.array_equal(new_rows, rows):
+                break
+            rows = new_rows
+            cond = _layer(n, conditions, route, segs, schedule, rows)
+            _require_wind(cond, route, segs, schedule)
+            res = _evaluate(segs, cond, ship, conditions.deflection_deg)
+        else:
+            warnings.append(f"{route.source}: the schedule rows of some segments did not settle after "
+                            f"{MAX_PASSES} passes (the ship reaches a schedule boundary at a segment's "
+                            "midpoint); the last pass is used")
+
+    tri = res["tri"]
+    if not tri.feasible.all():
+        raise _infeasible(route, segs, res, ship, int(np.argmin(tri.feasible)))
+
+    flags = res["flags"]
+    for bit, text in ((LAT_CLAMPED, ("is within 10° of the equator, where eqs. 13-14 break down: "
+                                    "computed at the 10° limit")),
+                      (WAVE_CAL_EXTRAP, ("has wind outside the 10-25 m/s of the wave calibration: "
+                                        "extrapolated"))):
+        hit = (flags & bit) != 0
+        if hit.any():
+            warnings.append(f"{route.source}: {_legs_text(segs.leg[hit])} {text}")
+
+    hours = dist / tri.sog_kn
+    dr_hours = dist / vs
+    offset = dr_offset(res["total_drift_kn"], dr_hours)
+    cum = np.cumsum(hours)
+    wc = res["wc"]
+    seg = {
+        "leg": segs.leg + 1,
+        "segment": segs.segment,
+        "segments_in_leg": segs.count,
+        "from": [route.names[i] for i in segs.leg],
+        "to": [route.names[i + 1] for i in segs.leg],
+        "distance_nm": dist,
+        "course_deg": segs.course_deg,
+        "mid_lat_deg": segs.mid_lat_deg,
+        "mid_lon_deg": segs.mid_lon_deg,
+        **{f: cond[f] for f in FIELDS},
+        "ekman_speed_kn": wc.ekman_speed_ms / K.MS_PER_KN,
+        "wave_current_source": wc.wave_source,
+        "wave_speed_kn": wc.wave_current_ms / K.MS_PER_KN,
+        "set_deg": res["set_deg"],
+        "drift_kn": res["drift_kn"],
+        "total_set_deg": res["total_set_deg"],
+        "total_drift_kn": res["total_drift_kn"],
+        "along_kn": tri.along_kn,
+        "cross_kn": tri.cross_kn,
+        "cts_deg": tri.cts_deg,
+        "sog_kn": tri.sog_kn,
+        "time_h": hours,
+        "elapsed_h": cum,
+        "dr_offset_nm": offset,
+        "flags": flags,
+    }
+    if schedule is not None:
+        seg["schedule_line"] = np.asarray(schedule.lines)[rows]
+    summary = _summary(route, ship, segs, seg, dr_hours)
+    return Passage(route, ship, max_leg_nm, seg, summary, warnings)
+
+
+def _summary(route, ship, segs, seg, dr_hours):
+    dist = seg["distance_nm"]
+    vs = ship.speed_kn
+    total = float(dist.sum())
+    planned = total / vs
+    corrected = float(seg["time_h"].sum())
+    along_only = float((dist / (vs + seg["along_kn"])).sum()) if (vs + seg["along_kn"] > 0).all() else float("nan")
+    i = int(np.argmax(seg["dr_offset_nm"]))
+    s = {
+        "route": route.name,
+        "waypoints": len(route.lat),
+        "legs": route.legs,
+        "segments": len(dist),
+        "speed_kn": vs,
+        "draught_m": ship.draught_m,
+        "distance_nm": total,
+        "time_planned_h": planned,
+        "time_corrected_h": corrected,
+        "eta_error_h": planned - corrected,
+        "eta_error_along_h": planned - along_only,
+        "eta_error_cross_h": along_only - corrected,
+        "mean_along_current_kn": float((seg["along_kn"] * dist).sum() / total),
+        "max_dr_offset_nm": float(seg["dr_offset_nm"][i]),
+        "max_dr_offset_leg": int(seg["leg"][i]),
+        "max_dr_offset_segment": int(seg["segment"][i]),
+        "depart": None,
+        "eta_planned": None,
+        "eta_corrected": None,
+    }
+    if ship.depart is not None:
+        from datetime import timedelta
+
+        d = ship.depart.astimezone(timezone.utc)
+        s["depart"] = _iso(d)
+        s["eta_planned"] = _iso(d + timedelta(hours=planned))
+        s["eta_corrected"] = _iso(d + timedelta(hours=corrected))
+    return s
+
+
+def _iso(t):
+    return t.strftime("%Y-%m-%dT%H:%MZ")
+
+
+def eta_strings(depart, elapsed_h):
+    """ISO 8601 UTC times (to the minute) of ``depart`` + ``elapsed_h`` hours, vectorised."""
+    base = np.datetime64(depart.astimezone(timezone.utc).replace(tzinfo=None), "s")
+    t = base + np.round(np.asarray(elapsed_h) * 3600.0).astype("timedelta64[s]")
+    return np.char.add(np.datetime_as_string(t, unit="m"), "Z")
+
+
+def _schedule_rows(schedule, route, segs, ship, dr_hours):
+    """First guess of each segment's schedule row, after checking the schedule fits the route."""
+    line0 = schedule.lines[0]
+    if schedule.kind == "leg":
+        too_far = schedule.keys > route.legs
+        if too_far.any():
+            i = int(np.argmax(too_far))
+            raise InputError(schedule.source, schedule.lines[i], "leg", f"{schedule.keys[i]:g}",
+                             f"is out of range: the route {route.name} has {route.legs} legs")
+        if schedule.keys[0] > 1:
+            k = int(schedule.keys[0])
+            raise InputError(schedule.source, line0, "leg", f"{k}",
+                             f"leaves {_legs_text(range(k - 1))} of {route.name} without conditions: "
+                             "expected a first row for leg 1")
+        return np.searchsorted(schedule.keys, segs.leg + 1, side="right") - 1
+    if ship.depart is None:
+        raise UsageProblem(f"{schedule.source}: a timed schedule needs --depart: the time the ship "
+                           "leaves the first waypoint")
+    t0 = ship.depart.timestamp()
+    if schedule.keys[0] > t0:
+        first = datetime.fromtimestamp(schedule.keys[0], timezone.utc)
+        dep = ship.depart.astimezone(timezone.utc)
+        start = np.concatenate(([0.0], np.cumsum(dr_hours)))
+        reached = start[:-1] * 3600.0 + t0 < schedule.keys[0]
+        legs = np.unique(segs.leg[reached])
+        raise InputError(schedule.source, line0, "time", _iso(first),
+                         f"is after the departure {_iso(dep)}: {_legs_text(legs)} of {route.name} "
+                         f"(from {route.names[0]}) would have no conditions from {_iso(dep)} to "
+                         f"{_iso(first)}: expected a first row at or before the departure")
+    start = np.concatenate(([0.0], np.cumsum(dr_hours)[:-1]))
+    return np.searchsorted(schedule.keys, t0 + (start + dr_hours / 2) * 3600.0, side="right") - 1
+
+
+def _require_wind(cond, route, segs, schedule):
+    for f, what in (("wind_speed_ms", "wind speed"), ("wind_from_deg", "wind direction")):
+        missing = np.isnan(cond[f])
+        if missing.any():
+            i = int(np.argmax(missing))
+            leg = int(segs.leg[i])
+            raise InputError(route.source, message=f"{_legs_text(segs.leg[missing])} "
+                             f"({route.names[leg]} → {route.names[leg + 1]}, first) "
+                             f"{'have' if len(set(segs.leg[missing])) > 1 else 'has'} no {what}: "
+                             f"give --wind and --wind-from, a --schedule, or {f} in the route")
+
+
+def _infeasible(route, segs, res, ship, i):
+    tri = res["tri"]
+    leg = int(segs.leg[i])
+    where = (f"{route.source}: leg {leg + 1} segment {int(segs.segment[i])} "
+             f"({route.names[leg]} → {route.names[leg + 1]}, course {segs.course_deg[i]:.0f}°)")
+    cross = abs(float(tri.cross_kn[i]))
+    if cross >= ship.speed_kn:
+        text = (f"the cross-track current {cross:.2f} kn reaches the ship's speed {ship.speed_kn:.2f} kn: "
+                "the track cannot be held")
+    else:
+        beta = np.arcsin(tri.cross_kn[i] / ship.speed_kn)
+        sog = ship.speed_kn * np.cos(beta) + tri.along_kn[i]
+        text = (f"the speed over ground would be {sog:.2f} kn against a current of "
+                f"{res['total_drift_kn'][i]:.2f} kn setting {res['total_set_deg'][i]:.0f}°: "
+                "the ship cannot make way along the track")
+    return InfeasibleLeg(f"{where}: {text}")
+
+
+def sweep(route, ship, conditions, winds_ms, max_leg_nm=60.0):
+    """The summary of the route for each wind speed of ``winds_ms`` (constant wind, as Table 3)."""
+    out = []
+    for u in winds_ms:
+        p = plan(route, ship, replace(conditions, wind_speed_ms=float(u)), None, max_leg_nm)
+        out.append(p)
+    return out

@@ -1,0 +1,105 @@
+"""Reading a wind/wave schedule (CSV) into plain arrays.
+
+Rows apply either from a time (``time`` column, ISO 8601 with a zone) or from a leg (``leg``
+column, 1-based), each until the next row. Columns: ``wind_speed_ms`` (or ``wind_speed_kn``),
+``wind_from_deg``, and optionally ``wave_height_m``, ``wave_period_s``, ``wave_current_kn``,
+``current_set_deg``, ``current_drift_kn``. Empty cells mean "not given".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+
+import numpy as np
+
+from windcur.errors import InputError
+from windcur.inputs import CONDITION_FIELDS, condition, csv_records, decode, number, read_bytes
+
+KN = 1852.0 / 3600.0
+
+
+@dataclass
+class Schedule:
+    source: str
+    kind: str  #: "time" or "leg"
+    keys: np.ndarray  #: POSIX seconds (kind "time") or 1-based leg numbers (kind "leg")
+    lines: list  #: source line of each row
+    fields: dict = field(default_factory=dict)  #: column -> per-row array (NaN: not given)
+    warnings: list = field(default_factory=list)
+
+
+def parse_time(text: str) -> datetime:
+    """An aware datetime from ISO 8601 text with a zone (``Z`` or ``+hh:mm``)."""
+    s = text.strip()
+    if s.endswith(("Z", "z")):
+        s = s[:-1] + "+00:00"
+    t = datetime.fromisoformat(s)
+    if t.tzinfo is None:
+        raise ValueError("no zone")
+    return t
+
+
+def format_time(t: datetime) -> str:
+    return t.astimezone(timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
+
+
+def read_schedule(path) -> Schedule:
+    data, label = read_bytes(path)
+    text = decode(data, label)
+    if not text.strip():
+        raise InputError(label, expected="is empty: expected a schedule CSV with a time or leg column")
+    records = csv_records(text)
+    try:
+        first = next(records, None)
+        if first is None:
+            raise InputError(label, expected="has no CSV rows: expected a header with a time or leg column")
+        hline, raw = first
+        header = [h.strip().lower() for h in raw]
+        if "time" in header and "leg" in header:
+            raise InputError(label, hline, message="has both 'time' and 'leg' columns: expected one of them")
+        if "time" not in header and "leg" not in header:
+            raise InputError(label, hline, message=f"the header {','.join(raw)[:60]!r} has no 'time' or 'leg' "
+                                                   "column: expected rows that apply from a time or a leg")
+        kind = "time" if "time" in header else "leg"
+        ikey = header.index(kind)
+        cols = {i: h for i, h in enumerate(header) if h in CONDITION_FIELDS}
+        if "wind_speed_ms" in cols.values() and "wind_speed_kn" in cols.values():
+            raise InputError(label, hline, message="has both wind_speed_ms and wind_speed_kn: expected one")
+        warnings = [f"{label}:{hline}: unknown column {raw[i].strip()!r} ignored"
+                    for i, h in enumerate(header) if i != ikey and h not in CONDITION_FIELDS]
+        keys, lines = [], []
+        values = {h: [] for h in cols.values()}
+        for line, row in records:
+            if len(row) != len(header):
+                raise InputError(label, line, message=f"row has {len(row)} fields, the header has "
+                                                      f"{len(header)}: expected one value per column")
+            cell = row[ikey].strip()
+            if kind == "time":
+                try:
+                    key = parse_time(cell).timestamp()
+                except ValueError:
+                    raise InputError(label, line, "time", cell, "is not an ISO 8601 time with a zone: "
+                                     "expected e.g. 2027-03-01T06:00Z") from None
+            else:
+                key = number(cell, label, line, "leg", 1, None, False, "a leg number ≥ 1")
+                if key != int(key):
+                    raise InputError(label, line, "leg", cell, "is not a whole number: expected a leg number ≥ 1")
+            if keys and key <= keys[-1]:
+                what = "repeats" if key == keys[-1] else "is earlier than"
+                raise InputError(label, line, kind, cell, f"{what} the {kind} on line {lines[-1]}: "
+                                 f"expected {kind}s in increasing order")
+            keys.append(key)
+            lines.append(line)
+            for i, h in cols.items():
+                values[h].append(condition(row[i], label, line, h))
+    except ValueError as e:
+        if isinstance(e, InputError):
+            raise
+        raise InputError(label, message=f"is not valid CSV: {e}") from None
+    if not keys:
+        raise InputError(label, expected="has a header but no rows: expected at least one")
+    fields = {h: np.asarray(v, dtype=float) for h, v in values.items()}
+    if "wind_speed_kn" in fields:
+        fields["wind_speed_ms"] = fields.pop("wind_speed_kn") * KN
+    return Schedule(label, kind, np.asarray(keys, dtype=float), lines, fields, warnings)
