@@ -82,8 +82,11 @@ def _legs_text(legs):
 
 
 def _layer(n, conditions, route, segs, schedule=None, rows=None):
-    """Per-segment condition arrays: command line, overlaid by the schedule row, overlaid by the
-    route's own columns for the leg (the most specific source wins, cell by cell)."""
+    """Per-segment conditions: command line, overlaid by the schedule row, overlaid by the
+    route's own columns for the leg (the most specific source wins, cell by cell).
+
+    A condition that is the same on every segment stays a 0-d value (NaN when not given), so
+    the model computes it once instead of once per segment."""
     out = {}
     wp = dict(route.conditions)
     if "wind_speed_kn" in wp:
@@ -92,7 +95,7 @@ def _layer(n, conditions, route, segs, schedule=None, rows=None):
             if "wind_speed_ms" in wp else kn
     for f in FIELDS:
         v = getattr(conditions, f)
-        arr = np.full(n, np.nan if v is None else float(v))
+        arr = np.float64(np.nan if v is None else v)
         if schedule is not None and f in schedule.fields:
             s = schedule.fields[f][rows]
             arr = np.where(np.isnan(s), arr, s)
@@ -112,8 +115,8 @@ def _evaluate(segs, cond, ship, deflection):
                       wave_period_s=cond["wave_period_s"],
                       wave_current_ms=cond["wave_current_kn"] * K.MS_PER_KN,
                       draught_m=ship.draught_m, deflection_deg=deflection)
-    wind_set = wc.set_deg(cond["wind_from_deg"])
-    wind_drift = wc.speed_kn
+    wind_set = np.broadcast_to(wc.set_deg(cond["wind_from_deg"]), lat.shape)
+    wind_drift = np.broadcast_to(wc.speed_kn, lat.shape)
     bg_drift = np.nan_to_num(cond["current_drift_kn"], nan=0.0)
     bg_set = np.nan_to_num(cond["current_set_deg"], nan=0.0)
     east = wind_drift * np.sin(np.radians(wind_set)) + bg_drift * np.sin(np.radians(bg_set))
@@ -195,13 +198,11 @@ def plan(route, ship: Ship, conditions: Conditions, schedule=None, max_leg_nm=60
         "leg": segs.leg + 1,
         "segment": segs.segment,
         "segments_in_leg": segs.count,
-        "from": [route.names[i] for i in segs.leg],
-        "to": [route.names[i + 1] for i in segs.leg],
         "distance_nm": dist,
         "course_deg": segs.course_deg,
         "mid_lat_deg": segs.mid_lat_deg,
         "mid_lon_deg": segs.mid_lon_deg,
-        **{f: cond[f] for f in FIELDS},
+        **{f: np.broadcast_to(cond[f], (n,)) for f in FIELDS},
         "ekman_speed_kn": wc.ekman_speed_ms / K.MS_PER_KN,
         "wave_current_source": wc.wave_source,
         "wave_speed_kn": wc.wave_current_ms / K.MS_PER_KN,
@@ -309,7 +310,7 @@ def _schedule_rows(schedule, route, segs, ship, dr_hours):
 
 def _require_wind(cond, route, segs, schedule):
     for f, what in (("wind_speed_ms", "wind speed"), ("wind_from_deg", "wind direction")):
-        missing = np.isnan(cond[f])
+        missing = np.broadcast_to(np.isnan(cond[f]), segs.leg.shape)
         if missing.any():
             i = int(np.argmax(missing))
             leg = int(segs.leg[i])

@@ -43,16 +43,46 @@ class Column:
     """One output column: a header, the values, and how to print them.
 
     ``kind`` is ``"int"``, ``"str"`` or an int number of decimals for floats (NaN -> empty).
+    String values are one string for the whole column, a list of strings, or an
+    :class:`Indexed` table lookup (a few distinct strings over many rows).
     """
 
-    __slots__ = ("kind", "name", "values")
+    __slots__ = ("name", "values", "kind")
 
     def __init__(self, name, values, kind):
         self.name, self.values, self.kind = name, values, kind
 
 
+class Indexed:
+    """A string column as ``table[index]``: waypoint names by leg, flag texts by bitmask."""
+
+    __slots__ = ("table", "index", "_encoded")
+
+    def __init__(self, table, index):
+        self.table, self.index = list(table), np.asarray(index)
+        self._encoded = {}
+
+    def shifted(self, k):
+        """The same table indexed k further on (sharing its encoding)."""
+        other = Indexed.__new__(Indexed)
+        other.table, other.index, other._encoded = self.table, self.index + k, self._encoded
+        return other
+
+    def encoded(self, quote):
+        """The table as a NUL-padded uint8 block, encoded once per quoting rule."""
+        if quote not in self._encoded:
+            self._encoded[quote] = _encode_table([quote(t) for t in self.table])
+        return self._encoded[quote]
+
+    def __len__(self):
+        return len(self.index)
+
+    def __iter__(self):
+        return (self.table[i] for i in self.index.tolist())
+
+
 def _quote_csv(s: str) -> str:
-    if any(c in s for c in ',"\r\n'):
+    if "," in s or '"' in s or "\n" in s or "\r" in s:
         return '"' + s.replace('"', '""') + '"'
     return s
 
@@ -61,55 +91,132 @@ def _quote_tsv(s: str) -> str:
     return s.replace("\t", " ").replace("\r", " ").replace("\n", " ")
 
 
-def _cells(col: Column, quote, sep):
-    """(printf spec, python list or None, constant text or None) for one column."""
-    if col.kind == "str":
-        vals = col.values
-        if isinstance(vals, str):
-            return None, None, quote(vals)
-        return "%s", [quote(str(v)) for v in vals], None
-    arr = np.asarray(col.values)
-    if col.kind == "int":
-        return "%d", arr.astype(np.int64).tolist(), None
-    arr = arr.astype(float)
-    nan = np.isnan(arr)
-    if nan.all():
-        return None, None, ""
-    spec = f"%.{col.kind}f"
-    if nan.any():
-        return "%s", ["" if m else spec % v for v, m in zip(arr.tolist(), nan.tolist())], None
-    return spec, np.round(arr, col.kind).tolist(), None
+def _rows(col):
+    v = col.values
+    return None if isinstance(v, str) else len(v)
+
+
+def _encode_table(strings):
+    """uint8 block (len(strings), width) of UTF-8 bytes, NUL-padded."""
+    if not strings:
+        return np.zeros((0, 1), dtype=np.uint8)
+    if all(map(str.isascii, strings)):
+        table = np.array(strings, dtype="S")  # C conversion, NUL-padded; at least 1 byte wide
+        return table.view(np.uint8).reshape(len(strings), table.dtype.itemsize)
+    encoded = [t.encode("utf-8") for t in strings]
+    width = max([len(e) for e in encoded] + [1])
+    table = np.frombuffer(b"".join(e.ljust(width, b"\0") for e in encoded), dtype=np.uint8)
+    return table.reshape(len(encoded), width)
+
+
+def _number_width(x, decimals):
+    """Cells needed by :func:`_fill_number` for the finite values of ``x``."""
+    finite = np.isfinite(x)
+    top = float(np.abs(x[finite]).max()) if finite.any() else 0.0
+    ndig = max(decimals + 1, len(str(int(round(top * 10.0**decimals)))))
+    return 1 + ndig + (1 if decimals else 0), ndig
+
+
+def _fill_number(out, x, decimals, ndig):
+    """Write fixed-point numbers into the NUL-filled uint8 block ``out`` (rows, width),
+    right-aligned; NaN rows stay empty.
+
+    The vectorised equivalent of ``"%.{decimals}f" % x`` (rounding half away from zero on the
+    scaled value instead of printf's exact-binary rounding, which can differ in the last digit).
+    """
+    bad = ~np.isfinite(x)
+    scaled = np.round(np.abs(np.where(bad, 0.0, x)) * 10.0**decimals)
+    rem = scaled.astype(np.uint32 if (scaled.max() if scaled.size else 0) < 2**32 else np.uint64)
+    neg = (x < 0) & (rem > 0)
+    width = out.shape[1]
+    cols = np.zeros((width, len(x)), dtype=np.uint8)  # one contiguous row per output cell
+    pos = width - 1
+    for j in range(ndig):
+        if decimals and j == decimals:
+            cols[pos] = ord(".")
+            pos -= 1
+        q = rem // 10
+        digit = (rem - q * 10).astype(np.uint8) + 48
+        if j > decimals:  # a leading zero stays empty (NUL)
+            digit[(q == 0) & (digit == 48)] = 0
+        cols[pos] = digit
+        rem = q
+        pos -= 1
+    cols[0] = np.where(neg, ord("-"), 0)
+    cols[:, bad] = 0
+    out[:] = cols.T
+
+
+def _text_cells(col, start, stop, quote):
+    """NUL-padded uint8 block of rows start:stop of a string column."""
+    v = col.values
+    m = stop - start
+    if isinstance(v, str):
+        return np.broadcast_to(_encode_table([quote(v)]), (m, len(quote(v).encode("utf-8")) or 1))
+    if isinstance(v, Indexed):
+        return v.encoded(quote)[v.index[start:stop]]
+    if isinstance(v, np.ndarray) and v.dtype.kind == "U":
+        return _encode_table([quote(t) for t in v[start:stop].tolist()])
+    return _encode_table([quote(str(t)) for t in v[start:stop]])
 
 
 def write_delimited(columns, stream, sep=",", header=True):
     """Write columns as CSV (``sep=","``, RFC 4180 quoting) or TSV (``sep="\\t"``).
 
-    Values are formatted a column at a time and written in chunks, so a million rows need no
-    per-row Python objects beyond one formatted line.
+    Vectorised: each chunk of rows is laid out as one NUL-filled byte block (columns side by side
+    with the separators) and the NULs are squeezed out, so a million rows cost no per-row Python.
     """
     quote = _quote_csv if sep == "," else _quote_tsv
+    out = _ByteSink(stream)
     if header:
-        stream.write(sep.join(quote(c.name) for c in columns) + "\n")
-    n = None
-    specs, lists = [], []
-    for col in columns:
-        spec, values, const = _cells(col, quote, sep)
-        if const is not None:
-            specs.append(const.replace("%", "%%"))
-        else:
-            specs.append(spec)
-            lists.append(values)
-            n = len(values)
-    if n is None:  # every column constant: length from the first column's values
-        n = len(columns[0].values) if columns and not isinstance(columns[0].values, str) else 0
-        line = sep.join(specs).replace("%%", "%")
-        for _ in range(n):
-            stream.write(line + "\n")
-        return
-    fmt = sep.join(specs)
+        out.write((sep.join(quote(c.name) for c in columns) + "\n").encode("utf-8"))
+    n = next((r for r in map(_rows, columns) if r is not None), 0)
     for start in range(0, n, CHUNK_ROWS):
-        rows = zip(*(v[start:start + CHUNK_ROWS] for v in lists))
-        stream.write("\n".join([fmt % row for row in rows]) + "\n")
+        stop = min(n, start + CHUNK_ROWS)
+        cells = []
+        for col in columns:
+            if col.kind == "str":
+                block = _text_cells(col, start, stop, quote)
+                cells.append((block.shape[1], block, None))
+            else:
+                x = np.asarray(col.values[start:stop], dtype=float)
+                d = 0 if col.kind == "int" else col.kind
+                width, ndig = _number_width(x, d)
+                cells.append((width, x, (d, ndig)))
+        total = sum(w for w, _, _ in cells) + len(cells)
+        buf = np.zeros((stop - start, total), dtype=np.uint8)
+        c = 0
+        for i, (w, data, num_spec) in enumerate(cells):
+            if num_spec is None:
+                buf[:, c:c + w] = data
+            else:
+                _fill_number(buf[:, c:c + w], data, *num_spec)
+            c += w
+            buf[:, c] = ord(sep) if i < len(cells) - 1 else ord("\n")
+            c += 1
+        flat = buf.ravel()
+        out.write(flat[flat != 0].tobytes())
+    out.close()
+
+
+class _ByteSink:
+    """Bytes to a text stream: straight to its binary buffer when it has one."""
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.buffer = getattr(stream, "buffer", None)
+        if self.buffer is not None:
+            stream.flush()
+
+    def write(self, data: bytes):
+        if self.buffer is not None:
+            self.buffer.write(data)
+        else:
+            self.stream.write(data.decode("utf-8"))
+
+    def close(self):
+        if self.buffer is not None:
+            self.buffer.flush()
 
 
 def dumps(obj) -> str:
@@ -394,13 +501,16 @@ SUMMARY_DIGITS = {"speed_kn": 3, "draught_m": 2, "distance_nm": 2, "time_planned
                   "eta_error_cross_h": 3, "mean_along_current_kn": 4, "max_dr_offset_nm": 3}
 
 
-def _flag_strings(mask):
+def _flag_column(mask):
+    """The flags of each row as an :class:`Indexed` column of ';'-joined codes."""
     from windcur.model import flag_codes
 
-    mask = np.asarray(mask)
-    uniq, inv = np.unique(mask, return_inverse=True)
-    texts = np.array([";".join(flag_codes(int(u))) for u in uniq], dtype=object)
-    return texts[inv.ravel()].tolist()
+    uniq, inv = np.unique(np.asarray(mask), return_inverse=True)
+    return Indexed([";".join(flag_codes(int(u))) for u in uniq], inv.ravel())
+
+
+def _flag_strings(mask):
+    return list(_flag_column(mask))
 
 
 def segment_columns(p, with_route=True):
@@ -410,13 +520,18 @@ def segment_columns(p, with_route=True):
 
     s = p.seg
     cols = [Column("route", p.route.name, "str")] if with_route else []
+    names = Indexed(p.route.names, s["leg"] - 1)
     for name, key, kind in SEGMENT_COLUMNS:
         if name == "eta":
-            values = eta_strings(p.ship.depart, s["elapsed_h"]).tolist() if p.ship.depart else ""
+            values = eta_strings(p.ship.depart, s["elapsed_h"]) if p.ship.depart else ""
         elif name == "wave_current_source":
-            values = np.array(WAVE_SOURCES, dtype=object)[s[key]].tolist()
+            values = Indexed(WAVE_SOURCES, s[key])
         elif name == "flags":
-            values = _flag_strings(s[key])
+            values = _flag_column(s[key])
+        elif name == "from":
+            values = names
+        elif name == "to":
+            values = names.shifted(1)  # the same table, encoded once
         else:
             values = s[key]
         cols.append(Column(name, values, kind))
@@ -433,7 +548,8 @@ def _records(cols):
         elif c.kind == "int":
             lists.append(np.asarray(c.values).astype(int).tolist())
         elif c.kind == "str":
-            lists.append([v if v != "" else None for v in c.values])
+            vals = c.values.tolist() if isinstance(c.values, np.ndarray) else c.values
+            lists.append([v if v != "" else None for v in vals])
         else:
             lists.append(nums(c.values, c.kind))
     names = [c.name for c in cols]
@@ -508,7 +624,7 @@ def write_passage_table(p, stream):
         rows.append((
             str(leg) if first else "",
             f"{int(s['segment'][i])}/{int(s['segments_in_leg'][i])}",
-            f"{s['from'][i]} → {s['to'][i]}" if first else "",
+            f"{r.names[leg - 1]} → {r.names[leg]}" if first else "",
             fmt(s["distance_nm"][i], 1), fmt(s["course_deg"][i], 1),
             f"{fmt(s['wind_speed_ms'][i], 1)} @ {fmt(s['wind_from_deg'][i], 0):>3}",
             f"{fmt(setcol[i], 0):>3} / {fmt(driftcol[i], 2)}",
