@@ -187,7 +187,9 @@ def plan(route, ship: Ship, conditions: Conditions, schedule=None, max_leg_nm=60
                                         "extrapolated"))):
         hit = (flags & bit) != 0
         if hit.any():
-            warnings.append(f"{route.source}: {_legs_text(segs.leg[hit])} {text}")
+            legs = _legs_text(segs.leg[hit])
+            verb = text if legs.startswith("leg ") else text.replace("is ", "are ", 1).replace("has ", "have ", 1)
+            warnings.append(f"{route.source}: {legs} {verb}")
 
     hours = dist / tri.sog_kn
     dr_hours = dist / vs
@@ -255,24 +257,24 @@ def _summary(route, ship, segs, seg, dr_hours):
         "eta_corrected": None,
     }
     if ship.depart is not None:
-        from datetime import timedelta
-
         d = ship.depart.astimezone(timezone.utc)
         s["depart"] = _iso(d)
-        s["eta_planned"] = _iso(d + timedelta(hours=planned))
-        s["eta_corrected"] = _iso(d + timedelta(hours=corrected))
+        s["eta_planned"], s["eta_corrected"] = eta_strings(d, [planned, corrected]).tolist()
     return s
 
 
 def _iso(t):
-    return t.strftime("%Y-%m-%dT%H:%MZ")
+    """ISO 8601 UTC to the minute, rounded to the nearest minute."""
+    return eta_strings(t, [0.0])[0]
 
 
 def eta_strings(depart, elapsed_h):
-    """ISO 8601 UTC times (to the minute) of ``depart`` + ``elapsed_h`` hours, vectorised."""
-    base = np.datetime64(depart.astimezone(timezone.utc).replace(tzinfo=None), "s")
-    t = base + np.round(np.asarray(elapsed_h) * 3600.0).astype("timedelta64[s]")
-    return np.char.add(np.datetime_as_string(t, unit="m"), "Z")
+    """ISO 8601 UTC times of ``depart`` + ``elapsed_h`` hours, rounded to the nearest minute;
+    vectorised. The one rule for every time windcur prints."""
+    base = np.datetime64(depart.astimezone(timezone.utc).replace(tzinfo=None), "us")
+    t = base + np.round(np.asarray(elapsed_h, dtype=float) * 3.6e9).astype("timedelta64[us]")
+    minutes = (t + np.timedelta64(30, "s")).astype("datetime64[m]")
+    return np.char.add(np.datetime_as_string(minutes, unit="m"), "Z")
 
 
 def _schedule_rows(schedule, route, segs, ship, dr_hours):

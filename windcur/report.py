@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from contextlib import contextmanager
 
 import numpy as np
@@ -181,6 +180,13 @@ def write_delimited(columns, stream, sep=",", header=True):
             else:
                 x = np.asarray(col.values[start:stop], dtype=float)
                 d = 0 if col.kind == "int" else col.kind
+                if x.size and (x.strides[0] == 0 or (x == x[0]).all()):
+                    # one value down the whole chunk (a condition constant over the route):
+                    # format it once
+                    one = np.zeros((1, _number_width(x[:1], d)[0]), dtype=np.uint8)
+                    _fill_number(one, x[:1], d, _number_width(x[:1], d)[1])
+                    cells.append((one.shape[1], one, None))
+                    continue
                 width, ndig = _number_width(x, d)
                 cells.append((width, x, (d, ndig)))
         total = sum(w for w, _, _ in cells) + len(cells)
@@ -238,6 +244,8 @@ def atomic_output(path):
     Writes to a temporary file in the same directory and renames it into place; on any error
     the temporary file is removed and ``path`` is left as it was.
     """
+    import tempfile
+
     directory = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix=".windcur-", suffix=".tmp", dir=directory)
     try:
@@ -556,6 +564,11 @@ def _records(cols):
     return [dict(zip(names, row)) for row in zip(*lists)]
 
 
+def _signed(x, digits):
+    """'+1.23' / '-0.50' / '+0.00' (never '-0.00')."""
+    return f"{num(x, digits):+.{digits}f}"
+
+
 def summary_record(p):
     s = dict(p.summary)
     for k, d in SUMMARY_DIGITS.items():
@@ -649,15 +662,15 @@ def write_passage_table(p, stream):
     con.print(t)
     if has_bg:
         con.print("[dim]set and drift: wind current plus the background current given[/dim]")
-    sm = p.summary
+    sm = summary_record(p)
     lines = [
         f"distance            {sm['distance_nm']:.1f} nm in {sm['legs']} legs, {sm['segments']} segments",
         f"planned (DR) time   {sm['time_planned_h']:.2f} h  (distance / {sm['speed_kn']:g} kn through the water)",
         f"corrected time      {sm['time_corrected_h']:.2f} h  (segment times at SOG)",
-        (f"ETA error           {sm['eta_error_h']:+.2f} h  ({'early' if sm['eta_error_h'] >= 0 else 'late'}"
+        (f"ETA error           {_signed(sm['eta_error_h'], 2)} h  ({'early' if sm['eta_error_h'] >= 0 else 'late'}"
         f" if the current is not accounted for)"),
-        f"  along-track part  {sm['eta_error_along_h']:+.2f} h",
-        f"  cross-track part  {sm['eta_error_cross_h']:+.2f} h  (steering against the set)",
+        f"  along-track part  {_signed(sm['eta_error_along_h'], 2)} h",
+        f"  cross-track part  {_signed(sm['eta_error_cross_h'], 2)} h  (steering against the set)",
         (f"largest DR offset   {sm['max_dr_offset_nm']:.2f} nm on leg {sm['max_dr_offset_leg']} "
         f"segment {sm['max_dr_offset_segment']}"),
     ]
@@ -750,7 +763,7 @@ def write_sweep(rec, stream, form):
         write_json(rec, stream)
         return
     if form == "ndjson":
-        stream.write(dumps(rec) + "\n")
+        stream.write(dumps({"type": "sweep", **rec}) + "\n")
         return
     winds = rec["wind_speeds_ms"]
     per_wind = [k for k in ("mean_current_kn", "time_corrected_h", "eta_error_h") if k in rec]

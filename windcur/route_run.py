@@ -123,8 +123,10 @@ def run_routes(inputs, stream, form, *, speed, draught, depart, conditions, sche
     if summary_only:
         report.write_batch_summary(report.batch_rows(results), stream, form)
     elif form == "json":
-        if not batch and not sweep:
+        if not batch:
             report.write_json(records[0], stream)
+        elif sweep:
+            report.write_json({"routes": records}, stream)
         else:
             report.write_json({"routes": records, "summary": report.batch_rows(results)}, stream)
     elif form == "table" and batch and not sweep:
