@@ -62,20 +62,21 @@ def split(lat_deg, lon_deg, max_leg_nm):
     dist_m = np.asarray(dist_m)
     dist_nm = dist_m / METRES_PER_NM
     count = np.maximum(1, np.ceil(dist_nm / max_leg_nm - 1e-9)).astype(np.int64)
-    if (count == 1).all():
+    if (count == 1).all():  # no leg to split: no index arrays to gather through
         leg = np.arange(len(dist_m))
-        k = np.zeros(len(dist_m))
+        k = np.zeros(len(dist_m), dtype=np.int64)
         seg_m = dist_m
+        mid_lon, mid_lat, back_az = geod.fwd(lon[:-1], lat[:-1], az12, 0.5 * dist_m)
     else:
         leg = np.repeat(np.arange(len(dist_m)), count)
         first = np.cumsum(count) - count
-        k = (np.arange(int(count.sum())) - np.repeat(first, count)).astype(float)
+        k = np.arange(int(count.sum())) - np.repeat(first, count)
         seg_m = (dist_m / count)[leg]
-    mid_lon, mid_lat, back_az = geod.fwd(lon[:-1][leg], lat[:-1][leg], az12[leg], (k + 0.5) * seg_m)
+        mid_lon, mid_lat, back_az = geod.fwd(lon[:-1][leg], lat[:-1][leg], az12[leg], (k + 0.5) * seg_m)
     course = _wrap360(np.asarray(back_az) + 180.0)
     return Segments(
         leg=leg,
-        segment=(k + 1).astype(np.int64),
+        segment=k + 1,
         count=count[leg],
         distance_nm=seg_m / METRES_PER_NM,
         mid_lat_deg=np.asarray(mid_lat),

@@ -118,11 +118,14 @@ def _evaluate(segs, cond, ship, deflection):
     wind_set = np.broadcast_to(wc.set_deg(cond["wind_from_deg"]), lat.shape)
     wind_drift = np.broadcast_to(wc.speed_kn, lat.shape)
     bg_drift = np.nan_to_num(cond["current_drift_kn"], nan=0.0)
-    bg_set = np.nan_to_num(cond["current_set_deg"], nan=0.0)
-    east = wind_drift * np.sin(np.radians(wind_set)) + bg_drift * np.sin(np.radians(bg_set))
-    north = wind_drift * np.cos(np.radians(wind_set)) + bg_drift * np.cos(np.radians(bg_set))
-    total_drift = np.hypot(east, north)
-    total_set = np.where(total_drift > 0, _wrap360(np.degrees(np.arctan2(east, north))), wind_set)
+    if not np.any(bg_drift):  # no background current: the total is the wind current
+        total_set, total_drift = wind_set, wind_drift
+    else:
+        bg_set = np.nan_to_num(cond["current_set_deg"], nan=0.0)
+        east = wind_drift * np.sin(np.radians(wind_set)) + bg_drift * np.sin(np.radians(bg_set))
+        north = wind_drift * np.cos(np.radians(wind_set)) + bg_drift * np.cos(np.radians(bg_set))
+        total_drift = np.hypot(east, north)
+        total_set = np.where(total_drift > 0, _wrap360(np.degrees(np.arctan2(east, north))), wind_set)
     tri = current_triangle(segs.course_deg, ship.speed_kn, total_set, total_drift)
     return {
         "wc": wc,

@@ -782,8 +782,8 @@ def write_sweep(rec, stream, form):
     from rich.table import Table
 
     con = console(stream)
-    head = rec.get("route") or "Table 3 (idealised passage)"
-    t = Table(title=f"{head}: ETA error of an unaccounted wind current, {rec['distance_nm']:.0f} nm at "
+    head = rec.get("route") or "Table 3"
+    t = Table(title=f"{head}: ETA error of an unaccounted current, {rec['distance_nm']:.0f} nm at "
                     f"{rec['speed_kn']:g} kn", title_justify="left")
     t.add_column("")
     for w in winds:
