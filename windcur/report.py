@@ -359,16 +359,17 @@ def write_current(rec, stream, form):
                 val = rec[name] if name != "flags" else ";".join(rec["flags"])
                 cols.append(Column(name, [val] * len(rows), "str"))
             elif name in rows[0]:
-                cols.append(Column(name, [_nan(r[name]) for r in rows], 6))
+                cols.append(Column(name, [_cell(r[name]) for r in rows], "str"))
             else:
-                cols.append(Column(name, [_nan(rec[name])] * len(rows), 7))
+                cols.append(Column(name, [_cell(rec[name])] * len(rows), "str"))
         write_delimited(cols, stream, sep="," if form == "csv" else "\t")
         return
     _table_current(rec, rows, stream)
 
 
-def _nan(v):
-    return float("nan") if v is None else v
+def _cell(v):
+    """A value already rounded for output as CSV text: '' for None, the shortest repr otherwise."""
+    return "" if v is None else repr(v)
 
 
 def _table_current(rec, rows, stream):
@@ -442,10 +443,10 @@ def write_table(rec, stream, form):
     if form in ("csv", "tsv"):
         n, m = len(lats), len(winds)
         cols = [
-            Column("latitude_deg", [la for la in lats for _ in winds], 6),
-            Column("wind_speed_ms", [w for _ in lats for w in winds], 3),
-            Column("speed_kn", [rec["speed_kn"][i][j] for i in range(n) for j in range(m)], 4),
-            Column("angle_deg", [rec["angle_deg"][i][j] for i in range(n) for j in range(m)], 2),
+            Column("latitude_deg", [_cell(la) for la in lats for _ in winds], "str"),
+            Column("wind_speed_ms", [_cell(w) for _ in lats for w in winds], "str"),
+            Column("speed_kn", [_cell(rec["speed_kn"][i][j]) for i in range(n) for j in range(m)], "str"),
+            Column("angle_deg", [_cell(rec["angle_deg"][i][j]) for i in range(n) for j in range(m)], "str"),
         ]
         write_delimited(cols, stream, sep="," if form == "csv" else "\t")
         return
@@ -737,7 +738,7 @@ def write_batch_summary(rows, stream, form):
             elif kind == "str":
                 cols.append(Column(name, ["" if v is None else v for v in vals], "str"))
             else:
-                cols.append(Column(name, [_nan(v) for v in vals], kind))
+                cols.append(Column(name, [_cell(v) for v in vals], "str"))
         write_delimited(cols, stream, sep="," if form == "csv" else "\t")
     else:
         from rich.table import Table
@@ -772,11 +773,10 @@ def write_sweep(rec, stream, form):
         cols = []
         for k in fixed:
             v = rec[k]
-            cols.append(Column(k, [v] * len(winds), "str") if isinstance(v, str)
-                        else Column(k, [_nan(v)] * len(winds), 3))
-        cols.append(Column("wind_speed_ms", winds, 3))
+            cols.append(Column(k, [v if isinstance(v, str) else _cell(v)] * len(winds), "str"))
+        cols.append(Column("wind_speed_ms", [_cell(w) for w in winds], "str"))
         for k in per_wind:
-            cols.append(Column(k, [_nan(v) for v in rec[k]], 4 if k == "mean_current_kn" else 3))
+            cols.append(Column(k, [_cell(v) for v in rec[k]], "str"))
         write_delimited(cols, stream, sep="," if form == "csv" else "\t")
         return
     from rich.table import Table
