@@ -263,13 +263,40 @@ def current(lat, wind, wind_unit, wind_from, wave_height, wave_period, wave_curr
 # --- windcur table -----------------------------------------------------------------------
 
 
+WIND_LIST = NumberList(0, None, what="wind speeds ≥ 0, comma-separated", metavar="U10[,...]")
+
+
+def grid_options(lat_help):
+    """The paper's grid: --lat (25,30,35), --wind (10,15,20,25), --wind-unit, --deflection."""
+
+    def deco(f):
+        for opt in reversed((
+            click.option("--lat", "lats", type=LatitudeList(min_abs=10.0), default="25,30,35",
+                         show_default=True, help=lat_help),
+            click.option("--wind", "winds", type=WIND_LIST, default="10,15,20,25", show_default=True,
+                         help="Wind speeds U10, comma-separated."),
+            WIND_UNIT,
+            click.option("--deflection", type=DEFLECTION,
+                         help="Deflection γ, degrees (default: Fig. 1 by latitude)."),
+        )):
+            f = opt(f)
+        return f
+
+    return deco
+
+
+def _grid_current(lats, winds, wind_unit, deflection):
+    """Wind speeds in m/s and the ship's summed current on the latitude x wind grid."""
+    import numpy as np
+
+    from windcur.model import wind_current
+
+    u = np.asarray(winds) * (MS_PER_KN if wind_unit == "kn" else 1.0)
+    return u, wind_current(np.asarray(lats)[:, None], u[None, :], deflection_deg=deflection)
+
+
 @cli.command()
-@click.option("--lat", "lats", type=LatitudeList(min_abs=10.0), default="25,30,35", show_default=True,
-              help="Latitudes, comma-separated (|lat| ≥ 10°).")
-@click.option("--wind", "winds", type=NumberList(0, None, what="wind speeds ≥ 0, comma-separated", metavar="U10[,...]"),
-              default="10,15,20,25", show_default=True, help="Wind speeds U10, comma-separated.")
-@WIND_UNIT
-@click.option("--deflection", type=DEFLECTION, help="Deflection γ, degrees (default: Fig. 1 by latitude).")
+@grid_options("Latitudes, comma-separated (|lat| ≥ 10°).")
 @output_options(("table", "json", "csv", "tsv"))
 def table(lats, winds, wind_unit, deflection, form, output):
     """Tables 1 and 2 of the paper for any grid: summed speed (kn) and angle from downwind (°).
@@ -279,11 +306,9 @@ def table(lats, winds, wind_unit, deflection, form, output):
     """
     import numpy as np
 
-    from windcur.model import wind_current
     from windcur.report import table_record, write_table
 
-    u = np.asarray(winds) * (MS_PER_KN if wind_unit == "kn" else 1.0)
-    r = wind_current(np.asarray(lats)[:, None], u[None, :], deflection_deg=deflection)
+    u, r = _grid_current(lats, winds, wind_unit, deflection)
     mask = int(np.bitwise_or.reduce(r.flags.ravel()))
     rec = table_record(lats, u, r.speed_kn, r.angle_deg, mask)
     form = resolve_format(form, output, ("table", "json", "csv", "tsv"))
@@ -297,12 +322,7 @@ def table(lats, winds, wind_unit, deflection, form, output):
 @cli.command("eta-error")
 @click.option("--distance", type=SPEED, required=True, help="Passage length, nautical miles (the paper: 3174).")
 @click.option("--speed", type=SPEED, required=True, help="Speed through the water, kn (the paper: 15).")
-@click.option("--lat", "lats", type=LatitudeList(min_abs=10.0), default="25,30,35", show_default=True,
-              help="Latitudes of the passage; the summed current is averaged over them.")
-@click.option("--wind", "winds", type=NumberList(0, None, what="wind speeds ≥ 0, comma-separated", metavar="U10[,...]"),
-              default="10,15,20,25", show_default=True, help="Wind speeds U10, comma-separated.")
-@WIND_UNIT
-@click.option("--deflection", type=DEFLECTION, help="Deflection γ, degrees (default: Fig. 1 by latitude).")
+@grid_options("Latitudes of the passage; the summed current is averaged over them.")
 @output_options(("table", "json", "csv", "tsv"))
 def eta_error(distance, speed, lats, winds, wind_unit, deflection, form, output):
     """ETA error of an unaccounted wind current, the way the paper's Table 3 has it.
@@ -311,14 +331,10 @@ def eta_error(distance, speed, lats, winds, wind_unit, deflection, form, output)
     following the ship: error = D/V - D/(V + c), in hours, positive when the ship arrives early.
     Example (Table 3): windcur eta-error --distance 3174 --speed 15
     """
-    import numpy as np
-
-    from windcur.model import wind_current
     from windcur.navigation import eta_error_following
     from windcur.report import nums, write_sweep
 
-    u = np.asarray(winds) * (MS_PER_KN if wind_unit == "kn" else 1.0)
-    r = wind_current(np.asarray(lats)[:, None], u[None, :], deflection_deg=deflection)
+    u, r = _grid_current(lats, winds, wind_unit, deflection)
     c = r.speed_kn.mean(axis=0)
     err = eta_error_following(distance, speed, c)
     rec = {"distance_nm": distance, "speed_kn": speed, "latitudes_deg": lats,
@@ -395,8 +411,7 @@ def _expand(paths):
 @click.option("--deflection", type=DEFLECTION, help="Deflection γ, degrees (default: Fig. 1 by latitude).")
 @click.option("--schedule", type=click.Path(dir_okay=False), help="Wind/wave schedule CSV: rows from a "
               "'time' (ISO 8601) or a 'leg' (1-based), each until the next.")
-@click.option("--sweep-wind", type=NumberList(0, None, what="wind speeds ≥ 0, comma-separated",
-                                              metavar="U10[,...]"),
+@click.option("--sweep-wind", type=WIND_LIST,
               help="ETA error for each of these constant wind speeds (with --wind-from), as Table 3.")
 @click.option("--input-format", type=click.Choice(("csv", "gpx", "geojson")),
               help="Format of the routes when it cannot be told from the extension (stdin).")
