@@ -359,9 +359,8 @@ class IsoTime(click.ParamType):
 
         try:
             return parse_time(str(value))
-        except ValueError:
-            self.fail(f"{value!r} is not an ISO 8601 time with a zone: expected e.g. "
-                      "2027-03-01T06:00Z or 2027-03-01T08:00+02:00", param, ctx)
+        except ValueError as e:  # TimeProblem says why: not ISO 8601, no zone, out of range
+            self.fail(f"{str(value)!r} {e}", param, ctx)
 
 
 ROUTE_FORMATS = ("table", "csv", "tsv", "json", "ndjson")

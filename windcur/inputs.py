@@ -8,6 +8,7 @@ import csv
 import io
 import math
 import os
+import stat
 import sys
 
 from windcur.errors import InputError
@@ -30,15 +31,27 @@ CONDITION_FIELDS = {
 
 
 def read_bytes(path) -> tuple[bytes, str]:
-    """The bytes of ``path`` (``"-"`` for stdin) and the label to use in messages."""
+    """The bytes of ``path`` (``"-"`` for stdin) and the label to use in messages.
+
+    A pipe is read in chunks and no further than a NUL byte (binary data is refused by
+    :func:`decode` anyway), so ``/dev/zero`` or a binary stream fails at once instead of filling
+    memory; devices are refused, and so is anything over :data:`MAX_BYTES`."""
     if path == "-":
-        return sys.stdin.buffer.read(), STDIN_LABEL
+        try:
+            return _read_stream(sys.stdin.buffer, STDIN_LABEL), STDIN_LABEL
+        except OSError as e:
+            raise InputError(STDIN_LABEL, expected=f"cannot be read: {e.strerror or e}") from None
     label = str(path)
     try:
         if os.path.isdir(path):
             raise InputError(label, expected="is a directory: expected a file")
         with open(path, "rb") as f:
-            data = f.read(MAX_BYTES + 1)
+            st = os.fstat(f.fileno())
+            if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode):
+                raise InputError(label, expected="is a device: expected a file")
+            if st.st_size > MAX_BYTES:
+                raise InputError(label, expected="is larger than 2 GiB: expected a route file")
+            data = f.read(MAX_BYTES + 1) if stat.S_ISREG(st.st_mode) else _read_stream(f, label)
     except FileNotFoundError:
         raise InputError(label, expected="does not exist") from None
     except PermissionError:
@@ -50,22 +63,45 @@ def read_bytes(path) -> tuple[bytes, str]:
     return data, label
 
 
-def decode(data: bytes, label: str) -> str:
+def _read_stream(f, label) -> bytes:
+    chunks, total = [], 0
+    while True:
+        chunk = f.read(1 << 20)
+        if not chunk:
+            break
+        chunks.append(chunk)
+        total += len(chunk)
+        if total > MAX_BYTES:
+            raise InputError(label, expected="is larger than 2 GiB: expected a route file")
+        if b"\x00" in chunk and not chunks[0].startswith((b"\xff\xfe", b"\xfe\xff", b"\x00\x00\xfe\xff")):
+            break  # binary: decode() refuses it at this NUL
+    return b"".join(chunks)
+
+
+def decode(data: bytes, label: str, what: str = "a text file (CSV, GPX or GeoJSON)") -> str:
     """UTF-8 text (a byte-order mark is dropped); binary data and other encodings are refused."""
+    for bom, name in ((b"\xff\xfe\x00\x00", "UTF-32"), (b"\x00\x00\xfe\xff", "UTF-32"),
+                      (b"\xff\xfe", "UTF-16"), (b"\xfe\xff", "UTF-16")):
+        if data.startswith(bom):
+            raise InputError(label, 1, message=f"is {name} text (it starts with a {name} byte-order "
+                                               "mark): expected UTF-8 (save the file as UTF-8)")
     nul = data.find(b"\x00")
     if nul >= 0:
         line = data.count(b"\n", 0, nul) + 1
-        raise InputError(label, line, message="contains a NUL byte: expected a text file (CSV, GPX or GeoJSON)")
+        raise InputError(label, line, message=f"contains a NUL byte: expected {what}")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         line = data.count(b"\n", 0, e.start) + 1
         raise InputError(label, line, message=f"byte 0x{data[e.start]:02x} is not UTF-8: "
-                                              "expected UTF-8 text") from None
+                                              "expected UTF-8 text (save the file as UTF-8)") from None
 
 
-def csv_records(text: str):
-    """Yield (line number, fields) for each CSV record that is not blank or a ``#`` comment."""
+def csv_records(text: str, label=None):
+    """Yield (line number, fields) for each CSV record that is not blank or a ``#`` comment.
+
+    A record the csv module cannot read raises :class:`InputError` at its line (``ValueError``
+    if no ``label`` is given)."""
     reader = csv.reader(io.StringIO(text, newline=""))
     line = 1
     try:
@@ -77,21 +113,34 @@ def csv_records(text: str):
                 continue
             yield start, row
     except csv.Error as e:
-        raise ValueError(f"line {reader.line_num}: {e}") from None
+        if label is None:
+            raise ValueError(f"line {reader.line_num}: {e}") from None
+        raise InputError(label, reader.line_num or None,
+                         message=f"is not valid CSV ({e}): expected comma-separated values") from None
+
+
+def strict_float(text) -> float:
+    """``float(text)`` without Python's extras that no data file means: ``1_000`` is refused.
+
+    Raises ``ValueError`` (also for non-strings); the result may be NaN or infinite."""
+    if not isinstance(text, str) or "_" in text:
+        raise ValueError(text)
+    return float(text)
 
 
 def number(text, label, line, field, lo=None, hi=None, lo_open=False, expected="a number"):
     """A finite float from a cell, checked against [lo, hi]."""
+    shown = str(text).strip()
+    if shown == "":
+        raise InputError(label, line, field, message=f"is empty: expected {expected}")
     try:
-        if "_" in str(text):
-            raise ValueError(text)
-        x = float(text)
-    except (TypeError, ValueError):
-        raise InputError(label, line, field, str(text).strip(), f"is not a number: expected {expected}") from None
+        x = strict_float(shown)
+    except ValueError:
+        raise InputError(label, line, field, shown, f"is not a number: expected {expected}") from None
     if not math.isfinite(x):
-        raise InputError(label, line, field, str(text).strip(), f"is not a finite number: expected {expected}")
+        raise InputError(label, line, field, shown, f"is not a finite number: expected {expected}")
     if (lo is not None and (x <= lo if lo_open else x < lo)) or (hi is not None and x > hi):
-        raise InputError(label, line, field, str(text).strip(), f"is out of range: expected {expected}")
+        raise InputError(label, line, field, shown, f"is out of range: expected {expected}")
     return x
 
 

@@ -251,7 +251,7 @@ def _summary(route, ship, segs, seg, dr_hours):
         "eta_error_h": planned - corrected,
         "eta_error_along_h": planned - along_only,
         "eta_error_cross_h": along_only - corrected,
-        "mean_along_current_kn": float((seg["along_kn"] * dist).sum() / total),
+        "mean_along_current_kn": float((seg["along_kn"] * dist).sum() / total) if total > 0 else 0.0,
         "max_dr_offset_nm": float(seg["dr_offset_nm"][i]),
         "max_dr_offset_leg": int(seg["leg"][i]),
         "max_dr_offset_segment": int(seg["segment"][i]),
@@ -319,10 +319,14 @@ def _require_wind(cond, route, segs, schedule):
         if missing.any():
             i = int(np.argmax(missing))
             leg = int(segs.leg[i])
+            several = len(set(segs.leg[missing].tolist())) > 1
+            why = (f" (the schedule {schedule.source} has no {f} column)"
+                   if schedule is not None and f not in schedule.fields else "")
             raise InputError(route.source, message=f"{_legs_text(segs.leg[missing])} "
-                             f"({route.names[leg]} → {route.names[leg + 1]}, first) "
-                             f"{'have' if len(set(segs.leg[missing])) > 1 else 'has'} no {what}: "
-                             f"give --wind and --wind-from, a --schedule, or {f} in the route")
+                             f"({route.names[leg]} → {route.names[leg + 1]}"
+                             f"{', first' if several else ''}) {'have' if several else 'has'} no "
+                             f"{what}{why}: give --wind and --wind-from, a --schedule with "
+                             f"{f}, or {f} in the route")
 
 
 def _infeasible(route, segs, res, ship, i):

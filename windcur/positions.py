@@ -14,16 +14,33 @@ import re
 from windcur.errors import ValueProblem
 
 _NUM = r"\d+(?:\.\d*)?|\.\d+"
+_DEG = r"(?:°|º|˚|deg|d)"
+_MIN = r"(?:'|′|’|min|m)"
+_SEC = r"(?:\"|″|”|''|sec|s)"
+# A separator is required between degrees and minutes and between minutes and seconds, so that
+# digits are never split silently (36 15"N is refused, not read as 36°01'05"N). Whitespace is
+# collapsed to single spaces before matching, which keeps the pattern free of backtracking.
 _PATTERN = re.compile(
-    rf"""^\s*
-    (?P<pre>[NSEWnsew])?\s*
-    (?P<sign>[+-])?\s*
-    (?P<deg>{_NUM})\s*(?:°|º|˚|d|deg|\s|-|:)?\s*
-    (?:(?P<min>{_NUM})\s*(?:'|′|’|m|min|\s|:)?\s*)?
-    (?:(?P<sec>{_NUM})\s*(?:"|″|”|''|s|sec)?\s*)?
-    (?P<post>[NSEWnsew])?\s*$""",
+    rf"""^(?P<pre>[NSEWnsew])?\ ?
+    (?P<sign>[+-])?\ ?
+    (?P<deg>{_NUM})
+    (?:
+        (?:\ ?{_DEG}\ ?|\ ?[-:]\ ?|\ )
+        (?P<min>{_NUM})
+        (?:
+            (?:\ ?{_MIN}\ ?|\ ?:\ ?|\ )
+            (?P<sec>{_NUM})
+            \ ?{_SEC}?
+        |
+            \ ?{_MIN}?
+        )
+    |
+        \ ?{_DEG}?
+    )
+    \ ?(?P<post>[NSEWnsew])?$""",
     re.VERBOSE,
 )
+MAX_LENGTH = 40  #: longer text is not a position
 
 _KINDS = {
     "lat": ("NS", 90.0, "a latitude like 36.5, -33.9, 36N or 36°30.0'N"),
@@ -49,6 +66,9 @@ def parse_angle(text: str, kind: str) -> float:
         if not math.isfinite(value):
             raise ValueProblem(text, f"is not a finite number: expected {example}")
         return value
+    s = " ".join(s.split())
+    if len(s) > MAX_LENGTH:
+        raise ValueProblem(text, f"is too long for a position: expected {example}")
     m = _PATTERN.match(s)
     if not m or (m["pre"] and m["post"]):
         raise ValueProblem(text, f"is not a position: expected {example}")
@@ -62,7 +82,7 @@ def parse_angle(text: str, kind: str) -> float:
         raise ValueProblem(text, "has fractional degrees and minutes: expected one or the other")
     if minutes >= 60 or seconds >= 60:
         raise ValueProblem(text, "has minutes or seconds of 60 or more: expected 0-59.9")
-    if m["sec"] and "." in m["min"]:
+    if m["sec"] and "." in (m["min"] or ""):
         raise ValueProblem(text, "has fractional minutes and seconds: expected one or the other")
     value = deg + minutes / 60.0 + seconds / 3600.0
     if m["sign"] == "-":

@@ -46,7 +46,7 @@ class Column:
     :class:`Indexed` table lookup (a few distinct strings over many rows).
     """
 
-    __slots__ = ("name", "values", "kind")
+    __slots__ = ("kind", "name", "values")
 
     def __init__(self, name, values, kind):
         self.name, self.values, self.kind = name, values, kind
@@ -55,7 +55,7 @@ class Column:
 class Indexed:
     """A string column as ``table[index]``: waypoint names by leg, flag texts by bitmask."""
 
-    __slots__ = ("table", "index", "_encoded")
+    __slots__ = ("_encoded", "index", "table")
 
     def __init__(self, table, index):
         self.table, self.index = list(table), np.asarray(index)
@@ -112,7 +112,7 @@ def _number_width(x, decimals):
     """Cells needed by :func:`_fill_number` for the finite values of ``x``."""
     finite = np.isfinite(x)
     top = float(np.abs(x[finite]).max()) if finite.any() else 0.0
-    ndig = max(decimals + 1, len(str(int(round(top * 10.0**decimals)))))
+    ndig = max(decimals + 1, len(str(round(top * 10.0**decimals))))
     return 1 + ndig + (1 if decimals else 0), ndig
 
 

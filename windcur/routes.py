@@ -17,7 +17,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from windcur.errors import InputError, ValueProblem
-from windcur.inputs import CONDITION_FIELDS, condition, csv_records, decode, read_bytes
+from windcur.inputs import (
+    CONDITION_FIELDS,
+    condition,
+    csv_records,
+    decode,
+    read_bytes,
+    strict_float,
+)
 from windcur.positions import parse_angle
 
 ROUTE_EXTENSIONS = {".csv": "csv", ".txt": "csv", ".gpx": "gpx", ".geojson": "geojson", ".json": "geojson"}
@@ -90,76 +97,127 @@ def _column(header, names):
 
 def read_csv(text: str, label: str, name: str) -> Route:
     """A CSV route: a header with ``lat`` and ``lon`` (optional ``name`` and condition columns)."""
-    records = csv_records(text)
-    try:
-        first = next(records, None)
-        if first is None:
-            raise InputError(label, expected="has no CSV rows: expected a header with lat and lon")
-        hline, raw = first
-        header = [h.strip().lower() for h in raw]
-        ilat, ilon, iname = _column(header, _LAT_NAMES), _column(header, _LON_NAMES), _column(header, _NAME_NAMES)
-        if ilat is None or ilon is None:
-            missing = "lat" if ilat is None else "lon"
-            raise InputError(label, hline, message=f"the header {','.join(raw)[:60]!r} has no '{missing}' "
-                                                   "column: expected a header with lat and lon (and optional name)")
-        warnings = []
-        conds = {}
-        for i, h in enumerate(header):
-            if h in CONDITION_FIELDS:
-                conds[i] = h
-            elif i not in (ilat, ilon, iname):
-                warnings.append(f"{label}:{hline}: unknown column {raw[i].strip()!r} ignored")
-        ncol = len(header)
-        lats, lons, lines = array("d"), array("d"), array("l")
-        names = []
-        cvals = {i: array("d") for i in conds}
-        for line, row in records:
-            if len(row) != ncol:
-                raise InputError(label, line, message=f"row has {len(row)} fields, the header has {ncol}: "
-                                                      "expected one value per column")
-            lats.append(_angle(row[ilat], "lat", label, line, header[ilat]))
-            lons.append(_angle(row[ilon], "lon", label, line, header[ilon]))
-            names.append(row[iname].strip() if iname is not None else "")
-            lines.append(line)
-            for i, f in conds.items():
-                cvals[i].append(condition(row[i], label, line, f))
-    except ValueError as e:
-        if isinstance(e, ValueProblem):
-            raise
-        raise InputError(label, message=f"is not valid CSV: {e}") from None
+    records = csv_records(text, label)
+    first = next(records, None)
+    if first is None:
+        raise InputError(label, expected="has no CSV rows: expected a header with lat and lon")
+    hline, raw = first
+    header = [h.strip().lower() for h in raw]
+    ilat, ilon, iname = _column(header, _LAT_NAMES), _column(header, _LON_NAMES), _column(header, _NAME_NAMES)
+    if ilat is None or ilon is None:
+        missing = "lat" if ilat is None else "lon"
+        raise InputError(label, hline, message=f"the header {','.join(raw)[:60]!r} has no '{missing}' "
+                                               "column: expected a header with lat and lon (and optional name)")
+    twice = sorted({h for h in header if h in CONDITION_FIELDS and header.count(h) > 1})
+    if twice:
+        raise InputError(label, hline, twice[0], message="appears twice in the header: expected each "
+                                                         "column once")
+    warnings = []
+    conds = {}
+    for i, h in enumerate(header):
+        if h in CONDITION_FIELDS:
+            conds[i] = h
+        elif i not in (ilat, ilon, iname):
+            warnings.append(f"{label}:{hline}: unknown column {raw[i].strip()!r} ignored")
+    ncol = len(header)
+    lats, lons, lines = array("d"), array("d"), array("l")
+    names = []
+    cvals = {i: array("d") for i in conds}
+    for line, row in records:
+        if len(row) != ncol:
+            hint = (" (a quoted field runs over several lines: is a '\"' not closed?)"
+                    if any("\n" in c or "\r" in c for c in row) else "")
+            raise InputError(label, line, message=f"row has {len(row)} fields, the header has {ncol}"
+                                                  f"{hint}: expected one value per column")
+        a, o = row[ilat], row[ilon]
+        try:  # fast path: plain decimals; range and finiteness are checked over the arrays below
+            if "_" in a or "_" in o:
+                raise ValueError(a)
+            x, y = float(a), float(o)
+        except ValueError:
+            x = _angle(a, "lat", label, line, header[ilat])
+            y = _angle(o, "lon", label, line, header[ilon])
+        lats.append(x)
+        lons.append(y)
+        if iname is not None:
+            names.append(row[iname].strip())
+        lines.append(line)
+        for i, f in conds.items():
+            cvals[i].append(condition(row[i], label, line, f))
     lat = np.frombuffer(lats, dtype=float) if lats else np.empty(0)
     lon = np.frombuffer(lons, dtype=float) if lons else np.empty(0)
     where = np.frombuffer(lines, dtype=np.int_) if lines else np.empty(0, dtype=np.int_)
     if len(lat) == 0:
-        raise InputError(label, expected="has a header but no waypoints: expected at least 2")
-    _check_ranges(lat, lon, label, where, header[ilat], header[ilon], [lats, lons])
+        raise InputError(label, hline, message="has a header but no waypoints: expected at least 2")
+    for values, icol, kind in ((lat, ilat, "lat"), (lon, ilon, "lon")):
+        lo, hi = _RANGES[kind]
+        bad = ~((values >= lo) & (values <= hi))  # NaN is bad too
+        if bad.any():  # read that cell again, for the message with its text
+            line = int(where[int(np.argmax(bad))])
+            row = next(r for n, r in csv_records(text, label) if n == line)
+            _angle(row[icol], kind, label, line, header[icol])
+            raise InputError(label, line, header[icol], message=f"is out of range [{lo:g}, {hi:g}]")
+    names = [clean_text(n) for n in names] if iname is not None else [""] * len(lat)
     conditions = {f: np.frombuffer(cvals[i], dtype=float) for i, f in conds.items()}
     route = Route(label, name, lat, normalize_longitudes(lon), names, where, None, conditions, warnings)
     return _finish(route)
 
 
+_RANGES = {"lat": (-90.0, 90.0), "lon": (-180.0, 360.0)}
+_MAX_POSITION_CHARS = 40  # longer text is not a position (and would make the pattern slow)
+
+
 def _angle(text, kind, label, line, field):
+    """Degrees from a CSV cell: decimal or a navigator's form (``36°30.0'N``), range-checked."""
+    s = text.strip()
     try:
-        return float(text)  # fast path; range and finiteness are checked over the array
+        x = strict_float(s)  # fast path
     except ValueError:
-        pass
+        if s == "":
+            raise InputError(label, line, field, message=f"is empty: expected {_expected(kind)}") from None
+        if len(s) > _MAX_POSITION_CHARS:
+            raise InputError(label, line, field, s, f"is not a position: expected {_expected(kind)}") from None
+        try:
+            x = parse_angle(" ".join(s.split()), kind)
+        except ValueProblem as e:
+            raise InputError(label, line, field, s, e.expected) from None
+        except (TypeError, ValueError):  # parse_angle fails so on seconds without minutes: 36 15"N
+            raise InputError(label, line, field, s, f"is not a position: expected {_expected(kind)}") from None
+    return _in_range(x, s, kind, label, line, field)
+
+
+def _decimal(text, kind, label, where, field):
+    """Degrees from a GPX attribute: decimal only, range-checked."""
+    s = text.strip()
     try:
-        return parse_angle(text.strip(), kind)
-    except ValueProblem as e:
-        raise InputError(label, line, field, text.strip(), e.expected) from None
+        x = strict_float(s)
+    except ValueError:
+        raise InputError(label, where, field, s, "is not a number: expected decimal degrees") from None
+    return _in_range(x, s, kind, label, where, field)
 
 
-def _check_ranges(lat, lon, label, where, lat_field, lon_field, raw):
-    """Vectorised checks of every latitude and longitude; the first bad one is reported."""
-    for values, fieldname, lo, hi, kind in ((lat, lat_field, -90.0, 90.0, "lat"),
-                                              (lon, lon_field, -180.0, 360.0, "lon")):
-        bad = ~np.isfinite(values) | (values < lo) | (values > hi)
-        if bad.any():
-            i = int(np.argmax(bad))
-            v = values[i]
-            text = "is not a finite number" if not math.isfinite(v) else f"is out of range [{lo:g}, {hi:g}]"
-            shown = repr(v) if not math.isfinite(v) else f"{v:g}"
-            raise InputError(label, where[i], fieldname, message=f"'{shown}' {text}")
+def _in_range(x, shown, kind, label, where, field):
+    lo, hi = _RANGES[kind]
+    if not math.isfinite(x):
+        raise InputError(label, where, field, shown, f"is not a finite number: expected {_expected(kind)}")
+    if not lo <= x <= hi:
+        raise InputError(label, where, field, shown, f"is out of range [{lo:g}, {hi:g}]")
+    return x
+
+
+def _expected(kind):
+    lo, hi = _RANGES[kind]
+    what = "latitude" if kind == "lat" else "longitude"
+    return f"a {what} in degrees, {lo:g} to {hi:g}"
+
+
+def clean_text(s):
+    """A name from a file, safe to print: a control character becomes a space and a lone
+    surrogate (JSON escapes can make one; no output encoding takes it) becomes U+FFFD."""
+    if s.isprintable():
+        return s
+    return "".join(c if c.isprintable() else "\ufffd" if "\ud800" <= c <= "\udfff" else " "
+                   for c in s)
 
 
 def normalize_longitudes(lon):
@@ -177,13 +235,13 @@ def _finish(route: Route) -> Route:
     lat, lon = route.lat, route.lon
     if len(lat) >= 2:
         dup = np.zeros(len(lat), dtype=bool)
-        dup[1:] = (lat[1:] == lat[:-1]) & (lon[1:] == lon[:-1])
+        dup[1:] = _same_place(lat, lon)
         if dup.any():
             keep = ~dup
             for i in np.flatnonzero(dup)[:20]:
                 name = route.names[i] or f"waypoint {i + 1}"
                 route.warnings.append(f"{_where(route, i)}: waypoint {name!r} repeats the one before "
-                                      "it: skipped")
+                                      "it (within 1 m): skipped")
             if dup.sum() > 20:
                 route.warnings.append(f"{route.source}: {int(dup.sum()) - 20} more duplicate waypoints skipped")
             route.lat, route.lon = lat[keep], lon[keep]
@@ -198,6 +256,17 @@ def _finish(route: Route) -> Route:
                                                 "expected at least 2 to make a leg")
     route.names = [nm or f"WP{i + 1}" for i, nm in enumerate(route.names)]
     return route
+
+
+def _same_place(lat, lon):
+    """For each waypoint after the first: is it within about 1 m of the one before?
+
+    Compared on the unit sphere, so that 0 and 360, -180 and 180, or any two longitudes at a pole
+    are the same place (a leg of zero length has no course)."""
+    phi, lam = np.radians(lat), np.radians(lon)
+    xyz = np.stack((np.cos(phi) * np.cos(lam), np.cos(phi) * np.sin(lam), np.sin(phi)))
+    chord = np.sqrt(((xyz[:, 1:] - xyz[:, :-1]) ** 2).sum(axis=0))
+    return chord < 1.0 / 6_371_000.0
 
 
 def _where(route, i):
@@ -236,22 +305,28 @@ def read_gpx(text: str, label: str, name: str) -> list[Route]:
     from xml.etree.ElementTree import ParseError
 
     import defusedxml.ElementTree as DET
-    from defusedxml import DefusedXmlException
+    from defusedxml import DefusedXmlException, EntitiesForbidden
 
     try:
         root = DET.fromstring(text)
+    except EntitiesForbidden as e:
+        raise InputError(label, message=f"refused: declares the XML entity {clean_text(str(e.name))!r} "
+                                        "(entities are not expanded, for safety): expected plain GPX "
+                                        "without <!ENTITY>") from None
     except DefusedXmlException as e:
-        raise InputError(label, message=f"refused: the GPX declares XML entities or external references "
+        raise InputError(label, message=f"refused: uses a DTD or an external reference "
                                         f"({type(e).__name__}): expected plain GPX") from None
     except ParseError as e:
         line = e.position[0] if getattr(e, "position", None) else None
         raise InputError(label, line, message=f"is not well-formed XML ({_parse_msg(e)}): expected GPX") from None
+    except (ValueError, RecursionError) as e:
+        raise InputError(label, message=f"is not usable XML ({clean_text(str(e))[:80]}): expected GPX") from None
     if _local(root.tag) != "gpx":
         raise InputError(label, message=f"has root element <{_local(root.tag)}>: expected <gpx>")
     routes = []
     rtes = [c for c in root if _local(c.tag) == "rte"]
     for r_i, rte in enumerate(rtes, 1):
-        rname = _text(rte, "name")
+        rname = clean_text(_text(rte, "name") or "")
         points = [c for c in rte if _local(c.tag) == "rtept"]
         speed = None
         ext = _child(rte, "extensions")
@@ -259,7 +334,7 @@ def read_gpx(text: str, label: str, name: str) -> list[Route]:
             ps = _text(ext, "planned_speed")
             if ps is not None:
                 try:
-                    speed = float(ps)
+                    speed = strict_float(ps)
                 except ValueError:
                     speed = math.nan
                 if not (math.isfinite(speed) and speed > 0):
@@ -291,20 +366,14 @@ def _gpx_points(points, tag, label, name, speed):
     lats, lons, names, where = [], [], [], []
     for i, p in enumerate(points, 1):
         el = f"{tag} {i}"
-        for attr, kind, out in (("lat", "lat", lats), ("lon", "lon", lons)):
+        for attr, out in (("lat", lats), ("lon", lons)):
             v = p.get(attr)
             if v is None:
                 raise InputError(label, el, attr, message="is missing: expected lat and lon attributes")
-            try:
-                x = float(v)
-            except ValueError:
-                raise InputError(label, el, attr, v, "is not a number: expected decimal degrees") from None
-            out.append(x)
-        names.append(_text(p, "name") or "")
+            out.append(_decimal(v, attr, label, el, attr))
+        names.append(clean_text(_text(p, "name") or ""))
         where.append(el)
     lat, lon = np.asarray(lats, dtype=float), np.asarray(lons, dtype=float)
-    if len(lat):
-        _check_ranges(lat, lon, label, where, "lat", "lon", None)
     route = Route(label, name, lat, normalize_longitudes(lon), names, where, speed)
     return _finish(route)
 
@@ -321,6 +390,9 @@ def read_geojson(text: str, label: str, name: str) -> list[Route]:
         raise InputError(label, e.lineno, message=f"is not valid JSON ({e.msg}): expected GeoJSON") from None
     except RecursionError:
         raise InputError(label, message="is nested too deeply: expected GeoJSON") from None
+    except ValueError as e:  # e.g. an integer of more than 4300 digits
+        reason = str(e).split(":")[0][:80]
+        raise InputError(label, message=f"is not usable JSON ({reason}): expected GeoJSON") from None
     if not isinstance(doc, dict):
         raise InputError(label, message=f"is a JSON {type(doc).__name__}: expected a GeoJSON object")
     kind = doc.get("type")
@@ -336,18 +408,18 @@ def read_geojson(text: str, label: str, name: str) -> list[Route]:
         points = [(i, f) for i, f in enumerate(feats) if _geom_type(f) == "Point"]
         if points:
             return [_points(points, label, name)]
-        kinds = sorted({str(_geom_type(f)) for f in feats}) or ["nothing"]
+        kinds = sorted({_show_json(_geom_type(f)) for f in feats}) or ["nothing"]
         raise InputError(label, "features", message=f"hold {', '.join(kinds)}: expected LineString "
                                                     "features (a route) or Point features (waypoints)")
     if kind == "Feature":
         g = doc.get("geometry")
         gt = g.get("type") if isinstance(g, dict) else None
         if gt != "LineString":
-            raise InputError(label, "geometry", "type", str(gt), "is not a route: expected a LineString")
+            raise InputError(label, "geometry", "type", _json_value(gt), "is not a route: expected a LineString")
         return [_linestring(g, label, "geometry", _prop_name(doc) and f"{name}" or name)]
     if kind == "LineString":
         return [_linestring(doc, label, "", name)]
-    raise InputError(label, None, "type", str(kind),
+    raise InputError(label, None, "type", _json_value(kind),
                      "is not a route: expected a LineString, a Feature or a FeatureCollection")
 
 
@@ -359,17 +431,38 @@ def _geom_type(f):
 
 def _prop_name(f):
     p = f.get("properties") if isinstance(f, dict) else None
-    return p.get("name") if isinstance(p, dict) and isinstance(p.get("name"), str) else None
+    n = p.get("name") if isinstance(p, dict) and isinstance(p.get("name"), str) else None
+    return clean_text(n) if n else None
+
+
+def _show_json(v):
+    """Short, one-line, printable text of a JSON value for a message."""
+    try:
+        text = json.dumps(v)
+    except (ValueError, RecursionError):
+        text = f"a JSON {type(v).__name__}"
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _json_value(v):
+    """A JSON value for :class:`InputError`'s ``value``: a string as itself (quoted there), others
+    as JSON text."""
+    return v if isinstance(v, str) else _show_json(v)
 
 
 def _position(c, label, where):
     if not (isinstance(c, list) and len(c) >= 2):
-        raise InputError(label, where, message=f"{json.dumps(c)[:40]} is not a position: expected [lon, lat]")
-    lon, lat = c[0], c[1]
-    for v, fname in ((lon, "lon"), (lat, "lat")):
+        raise InputError(label, where, message=f"{_show_json(c)} is not a position: expected [lon, lat]")
+    out = {}
+    for v, fname in ((c[0], "lon"), (c[1], "lat")):
         if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise InputError(label, where, fname, json.dumps(v)[:40], "is not a number: expected decimal degrees")
-    return float(lat), float(lon)
+            raise InputError(label, where, fname, _show_json(v), "is not a number: expected decimal degrees")
+        try:
+            x = float(v)
+        except OverflowError:  # an integer too large for a float: out of range, not "not finite"
+            x = 1e308 if v > 0 else -1e308
+        out[fname] = _in_range(x, _show_json(v), fname, label, where, fname)
+    return out["lat"], out["lon"]
 
 
 def _linestring(g, label, path, name):
@@ -381,8 +474,6 @@ def _linestring(g, label, path, name):
     pts = [_position(c, label, w) for c, w in zip(coords, where)]
     lat = np.asarray([p[0] for p in pts], dtype=float)
     lon = np.asarray([p[1] for p in pts], dtype=float)
-    if len(lat):
-        _check_ranges(lat, lon, label, where, "lat", "lon", None)
     return _finish(Route(label, name, lat, normalize_longitudes(lon), [""] * len(lat), where))
 
 
@@ -395,5 +486,4 @@ def _points(points, label, name):
         where.append(w)
     lat = np.asarray([p[0] for p in pts], dtype=float)
     lon = np.asarray([p[1] for p in pts], dtype=float)
-    _check_ranges(lat, lon, label, where, "lat", "lon", None)
     return _finish(Route(label, name, lat, normalize_longitudes(lon), names, where))

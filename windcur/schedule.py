@@ -29,14 +29,33 @@ class Schedule:
     warnings: list = field(default_factory=list)
 
 
+YEARS = (1900, 2199)  #: times outside these years are refused (and could not be computed with)
+EXAMPLE = "2027-03-01T06:00Z or 2027-03-01T08:00+02:00"
+
+
+class TimeProblem(ValueError):
+    """Why a time was refused; ``str()`` is the ``is ...: expected ...`` part of a message."""
+
+
 def parse_time(text: str) -> datetime:
-    """An aware datetime from ISO 8601 text with a zone (``Z`` or ``+hh:mm``)."""
+    """An aware datetime from ISO 8601 text with a zone (``Z`` or ``+hh:mm``), in :data:`YEARS`.
+
+    Raises :class:`TimeProblem` (a ``ValueError``) for anything else."""
     s = text.strip()
     if s.endswith(("Z", "z")):
         s = s[:-1] + "+00:00"
-    t = datetime.fromisoformat(s)
+    try:
+        t = datetime.fromisoformat(s)
+    except ValueError:
+        raise TimeProblem(f"is not an ISO 8601 time: expected e.g. {EXAMPLE}") from None
     if t.tzinfo is None:
-        raise ValueError("no zone")
+        raise TimeProblem(f"has no time zone: expected e.g. {EXAMPLE} (Z for UTC)")
+    try:
+        year = t.astimezone(timezone.utc).year
+    except OverflowError:
+        year = None
+    if year is None or not YEARS[0] <= year <= YEARS[1]:
+        raise TimeProblem(f"is outside the years {YEARS[0]}-{YEARS[1]}: expected e.g. {EXAMPLE}")
     return t
 
 
@@ -46,59 +65,59 @@ def format_time(t: datetime) -> str:
 
 def read_schedule(path) -> Schedule:
     data, label = read_bytes(path)
-    text = decode(data, label)
+    text = decode(data, label, "a schedule CSV")
     if not text.strip():
         raise InputError(label, expected="is empty: expected a schedule CSV with a time or leg column")
-    records = csv_records(text)
-    try:
-        first = next(records, None)
-        if first is None:
-            raise InputError(label, expected="has no CSV rows: expected a header with a time or leg column")
-        hline, raw = first
-        header = [h.strip().lower() for h in raw]
-        if "time" in header and "leg" in header:
-            raise InputError(label, hline, message="has both 'time' and 'leg' columns: expected one of them")
-        if "time" not in header and "leg" not in header:
-            raise InputError(label, hline, message=f"the header {','.join(raw)[:60]!r} has no 'time' or 'leg' "
-                                                   "column: expected rows that apply from a time or a leg")
-        kind = "time" if "time" in header else "leg"
-        ikey = header.index(kind)
-        cols = {i: h for i, h in enumerate(header) if h in CONDITION_FIELDS}
-        if "wind_speed_ms" in cols.values() and "wind_speed_kn" in cols.values():
-            raise InputError(label, hline, message="has both wind_speed_ms and wind_speed_kn: expected one")
-        warnings = [f"{label}:{hline}: unknown column {raw[i].strip()!r} ignored"
-                    for i, h in enumerate(header) if i != ikey and h not in CONDITION_FIELDS]
-        keys, lines = [], []
-        values = {h: [] for h in cols.values()}
-        for line, row in records:
-            if len(row) != len(header):
-                raise InputError(label, line, message=f"row has {len(row)} fields, the header has "
-                                                      f"{len(header)}: expected one value per column")
-            cell = row[ikey].strip()
-            if kind == "time":
-                try:
-                    key = parse_time(cell).timestamp()
-                except ValueError:
-                    raise InputError(label, line, "time", cell, "is not an ISO 8601 time with a zone: "
-                                     "expected e.g. 2027-03-01T06:00Z") from None
-            else:
-                key = number(cell, label, line, "leg", 1, None, False, "a leg number ≥ 1")
-                if key != int(key):
-                    raise InputError(label, line, "leg", cell, "is not a whole number: expected a leg number ≥ 1")
-            if keys and key <= keys[-1]:
-                what = "repeats" if key == keys[-1] else "is earlier than"
-                raise InputError(label, line, kind, cell, f"{what} the {kind} on line {lines[-1]}: "
-                                 f"expected {kind}s in increasing order")
-            keys.append(key)
-            lines.append(line)
-            for i, h in cols.items():
-                values[h].append(condition(row[i], label, line, h))
-    except ValueError as e:
-        if isinstance(e, InputError):
-            raise
-        raise InputError(label, message=f"is not valid CSV: {e}") from None
+    records = csv_records(text, label)
+    first = next(records, None)
+    if first is None:
+        raise InputError(label, expected="has no CSV rows: expected a header with a time or leg column")
+    hline, raw = first
+    header = [h.strip().lower() for h in raw]
+    if "time" in header and "leg" in header:
+        raise InputError(label, hline, message="has both 'time' and 'leg' columns: expected one of them")
+    if "time" not in header and "leg" not in header:
+        raise InputError(label, hline, message=f"the header {','.join(raw)[:60]!r} has no 'time' or 'leg' "
+                                               "column: expected rows that apply from a time or a leg")
+    kind = "time" if "time" in header else "leg"
+    ikey = header.index(kind)
+    cols = {i: h for i, h in enumerate(header) if h in CONDITION_FIELDS}
+    twice = sorted({h for h in cols.values() if header.count(h) > 1})
+    if twice:
+        raise InputError(label, hline, twice[0], message="appears twice in the header: expected each "
+                                                         "column once")
+    if "wind_speed_ms" in cols.values() and "wind_speed_kn" in cols.values():
+        raise InputError(label, hline, message="has both wind_speed_ms and wind_speed_kn: expected one")
+    warnings = [f"{label}:{hline}: unknown column {raw[i].strip()!r} ignored"
+                for i, h in enumerate(header) if i != ikey and h not in CONDITION_FIELDS]
+    keys, lines = [], []
+    values = {h: [] for h in cols.values()}
+    for line, row in records:
+        if len(row) != len(header):
+            raise InputError(label, line, message=f"row has {len(row)} fields, the header has "
+                                                  f"{len(header)}: expected one value per column")
+        cell = row[ikey].strip()
+        if kind == "time":
+            if cell == "":
+                raise InputError(label, line, "time", message=f"is empty: expected e.g. {EXAMPLE}")
+            try:
+                key = parse_time(cell).timestamp()
+            except TimeProblem as e:
+                raise InputError(label, line, "time", cell, str(e)) from None
+        else:
+            key = number(cell, label, line, "leg", 1, None, False, "a leg number ≥ 1")
+            if key != int(key):
+                raise InputError(label, line, "leg", cell, "is not a whole number: expected a leg number ≥ 1")
+        if keys and key <= keys[-1]:
+            what = "repeats" if key == keys[-1] else "is earlier than"
+            raise InputError(label, line, kind, cell, f"{what} the {kind} on line {lines[-1]}: "
+                             f"expected {kind}s in increasing order")
+        keys.append(key)
+        lines.append(line)
+        for i, h in cols.items():
+            values[h].append(condition(row[i], label, line, h))
     if not keys:
-        raise InputError(label, expected="has a header but no rows: expected at least one")
+        raise InputError(label, hline, message="has a header but no rows: expected at least one")
     fields = {h: np.asarray(v, dtype=float) for h, v in values.items()}
     if "wind_speed_kn" in fields:
         fields["wind_speed_ms"] = fields.pop("wind_speed_kn") * KN
