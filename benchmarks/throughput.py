@@ -12,7 +12,7 @@ nautical miles, so every leg is one segment), then times
 
 and prints legs per second, the ratio end-to-end / baseline and the peak memory. Targets: a 10^6
 route within 4x the baseline and under 500 MB; the time per leg at 10^6 no more than 1.3x that
-at 10^4 (both less the start-up of `windcur --help`).
+at 10^4 (both less the start-up: the same command on a 1-leg route).
 """
 
 import argparse
@@ -83,8 +83,12 @@ def main():
     work = args.keep or tempfile.mkdtemp(prefix="windcur-bench-")
     os.makedirs(work, exist_ok=True)
 
-    start_up = min(run_child([PY, "-m", "windcur", "--help"])[0] for _ in range(5))
-    print(f"start-up (windcur --help, best of 5): {start_up * 1e3:.0f} ms")
+    tiny = os.path.join(work, "route-1.csv")
+    make_route(tiny, 1)
+    start_up = min(run_child([PY, "-m", "windcur", "route", tiny, "--speed", "15", "--wind", "15",
+                              "--wind-from", "60", "--format", "csv", "--output",
+                              os.path.join(work, "out-1.csv"), "-q"])[0] for _ in range(5))
+    print(f"start-up (windcur route on a 1-leg route, best of 5): {start_up * 1e3:.0f} ms")
     print(f"{'legs':>9} {'end-to-end s':>13} {'legs/s':>11} {'baseline s':>11} {'ratio':>6} "
           f"{'peak MB':>8} {'us/leg*':>8}")
     per_leg = {}
@@ -96,7 +100,7 @@ def main():
         lat, lon = make_route(route, n)
         wall, peak = min((run_child([PY, "-m", "windcur", "route", route, "--speed", "15", "--wind", "15",
                                      "--wind-from", "60", "--format", "csv", "--output", out, "-q"])
-                          for _ in range(2 if n <= 100000 else 1)), key=lambda r: r[0])
+                          for _ in range(5 if n <= 10000 else 3 if n <= 100000 else 1)), key=lambda r: r[0])
         base = baseline(lat, lon)
         per_leg[n] = (wall - start_up) / n * 1e6
         ratios[n], peaks[n] = wall / base, peak

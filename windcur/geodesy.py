@@ -21,6 +21,31 @@ def wgs84():
     return Geod(ellps="WGS84")
 
 
+PARALLEL_MIN = 200_000  #: from this many legs, geodesics run on two threads (pyproj frees the GIL)
+
+
+def _inv(lon1, lat1, lon2, lat2):
+    """``Geod.inv`` on arrays, in two halves on two threads for long arrays."""
+    return _halves(wgs84().inv, lon1, lat1, lon2, lat2)
+
+
+def _fwd(lon, lat, az, dist):
+    """``Geod.fwd`` on arrays, in two halves on two threads for long arrays."""
+    return _halves(wgs84().fwd, lon, lat, az, dist)
+
+
+def _halves(fn, *arrays):
+    n = len(arrays[0])
+    if n < PARALLEL_MIN:
+        return tuple(np.asarray(r) for r in fn(*arrays))
+    from concurrent.futures import ThreadPoolExecutor
+
+    h = n // 2
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        parts = list(pool.map(lambda sl: fn(*(a[sl] for a in arrays)), (slice(0, h), slice(h, n))))
+    return tuple(np.concatenate((np.asarray(a), np.asarray(b))) for a, b in zip(*parts))
+
+
 def _wrap360(a):
     a = np.mod(a, 360.0)
     return np.where(a >= 360.0, 0.0, a)
@@ -30,8 +55,8 @@ def legs(lat_deg, lon_deg):
     """Initial azimuth [deg true] and length [nm] of each leg between consecutive waypoints."""
     lat = np.asarray(lat_deg, dtype=float)
     lon = np.asarray(lon_deg, dtype=float)
-    az12, _, dist_m = wgs84().inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
-    return _wrap360(np.asarray(az12)), np.asarray(dist_m) / METRES_PER_NM
+    az12, _, dist_m = _inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
+    return _wrap360(az12), dist_m / METRES_PER_NM
 
 
 @dataclass(frozen=True)
@@ -56,28 +81,27 @@ def split(lat_deg, lon_deg, max_leg_nm):
     """
     lat = np.asarray(lat_deg, dtype=float)
     lon = np.asarray(lon_deg, dtype=float)
-    geod = wgs84()
-    az12, _, dist_m = geod.inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
-    az12 = np.asarray(az12)
-    dist_m = np.asarray(dist_m)
+    az12, _, dist_m = _inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
     dist_nm = dist_m / METRES_PER_NM
-    count = np.maximum(1, np.ceil(dist_nm / max_leg_nm - 1e-9)).astype(np.int64)
+    count = np.maximum(1, np.ceil(dist_nm / max_leg_nm - 1e-9)).astype(np.int32)
     if (count == 1).all():  # no leg to split: no index arrays to gather through
-        leg = np.arange(len(dist_m))
-        k = np.zeros(len(dist_m), dtype=np.int64)
+        leg = np.arange(len(dist_m), dtype=np.int32)
+        segment = seg_count = np.broadcast_to(np.int32(1), leg.shape)
         seg_m = dist_m
-        mid_lon, mid_lat, back_az = geod.fwd(lon[:-1], lat[:-1], az12, 0.5 * dist_m)
+        mid_lon, mid_lat, back_az = _fwd(lon[:-1], lat[:-1], az12, 0.5 * dist_m)
     else:
-        leg = np.repeat(np.arange(len(dist_m)), count)
+        leg = np.repeat(np.arange(len(dist_m), dtype=np.int32), count)
         first = np.cumsum(count) - count
-        k = np.arange(int(count.sum())) - np.repeat(first, count)
+        k = np.arange(int(count.sum()), dtype=np.int32) - np.repeat(first, count)
         seg_m = (dist_m / count)[leg]
-        mid_lon, mid_lat, back_az = geod.fwd(lon[:-1][leg], lat[:-1][leg], az12[leg], (k + 0.5) * seg_m)
+        mid_lon, mid_lat, back_az = _fwd(lon[:-1][leg], lat[:-1][leg], az12[leg],
+                                         (k + 0.5) * seg_m)
+        segment, seg_count = k + 1, count[leg]
     course = _wrap360(np.asarray(back_az) + 180.0)
     return Segments(
         leg=leg,
-        segment=k + 1,
-        count=count[leg],
+        segment=segment,
+        count=seg_count,
         distance_nm=seg_m / METRES_PER_NM,
         mid_lat_deg=np.asarray(mid_lat),
         mid_lon_deg=np.asarray(mid_lon),

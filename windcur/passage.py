@@ -208,9 +208,9 @@ def plan(route, ship: Ship, conditions: Conditions, schedule=None, max_leg_nm=60
         "mid_lat_deg": segs.mid_lat_deg,
         "mid_lon_deg": segs.mid_lon_deg,
         **{f: np.broadcast_to(cond[f], (n,)) for f in FIELDS},
-        "ekman_speed_kn": wc.ekman_speed_ms / K.MS_PER_KN,
-        "wave_current_source": wc.wave_source,
-        "wave_speed_kn": wc.wave_current_ms / K.MS_PER_KN,
+        "ekman_speed_kn": _per_segment(wc.ekman_speed_ms / K.MS_PER_KN, n),
+        "wave_current_source": _per_segment(wc.wave_source.astype(np.int8), n),
+        "wave_speed_kn": _per_segment(wc.wave_current_ms / K.MS_PER_KN, n),
         "set_deg": res["set_deg"],
         "drift_kn": res["drift_kn"],
         "total_set_deg": res["total_set_deg"],
@@ -222,12 +222,23 @@ def plan(route, ship: Ship, conditions: Conditions, schedule=None, max_leg_nm=60
         "time_h": hours,
         "elapsed_h": cum,
         "dr_offset_nm": offset,
-        "flags": flags,
+        "flags": _per_segment(flags.astype(np.int32), n),
     }
     if schedule is not None:
         seg["schedule_line"] = np.asarray(schedule.lines)[rows]
     summary = _summary(route, ship, segs, seg, dr_hours)
     return Passage(route, ship, max_leg_nm, seg, summary, warnings)
+
+
+def _per_segment(values, n):
+    """``values`` for n segments, kept as one broadcast value when it is the same everywhere
+    (a constant wind gives one wave current): saves a full array per such column."""
+    values = np.asarray(values)
+    if values.ndim == 0 or (values.size and values.strides[0] == 0):
+        return np.broadcast_to(values.ravel()[:1].reshape(()), (n,))
+    if n and (values == values[0]).all():
+        return np.broadcast_to(values[0], (n,))
+    return values
 
 
 def _summary(route, ship, segs, seg, dr_hours):

@@ -13,7 +13,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-CHUNK_ROWS = 65536
+CHUNK_ROWS = 16384  #: rows formatted at a time (about 4 MB of text)
 
 
 # --- numbers -----------------------------------------------------------------------------
@@ -70,7 +70,9 @@ class Indexed:
     def encoded(self, quote):
         """The table as a NUL-padded uint8 block, encoded once per quoting rule."""
         if quote not in self._encoded:
-            self._encoded[quote] = _encode_table([quote(t) for t in self.table])
+            joined = "".join(self.table)  # one scan for the whole table: most need no quoting
+            plain = not any(c in joined for c in ',"\t\r\n')
+            self._encoded[quote] = _encode_table(self.table if plain else [quote(t) for t in self.table])
         return self._encoded[quote]
 
     def __len__(self):
@@ -116,9 +118,9 @@ def _number_width(x, decimals):
     return 1 + ndig + (1 if decimals else 0), ndig
 
 
-def _fill_number(out, x, decimals, ndig):
-    """Write fixed-point numbers into the NUL-filled uint8 block ``out`` (rows, width),
-    right-aligned; NaN rows stay empty.
+def _fill_number(cols, x, decimals, ndig):
+    """Write fixed-point numbers into ``cols``, a NUL-filled uint8 block laid out one output
+    cell per row (width, rows), right-aligned; NaN entries stay empty.
 
     The vectorised equivalent of ``"%.{decimals}f" % x`` (rounding half away from zero on the
     scaled value instead of printf's exact-binary rounding, which can differ in the last digit).
@@ -127,9 +129,7 @@ def _fill_number(out, x, decimals, ndig):
     scaled = np.round(np.abs(np.where(bad, 0.0, x)) * 10.0**decimals)
     rem = scaled.astype(np.uint32 if (scaled.max() if scaled.size else 0) < 2**32 else np.uint64)
     neg = (x < 0) & (rem > 0)
-    width = out.shape[1]
-    cols = np.zeros((width, len(x)), dtype=np.uint8)  # one contiguous row per output cell
-    pos = width - 1
+    pos = cols.shape[0] - 1
     for j in range(ndig):
         if decimals and j == decimals:
             cols[pos] = ord(".")
@@ -143,7 +143,6 @@ def _fill_number(out, x, decimals, ndig):
         pos -= 1
     cols[0] = np.where(neg, ord("-"), 0)
     cols[:, bad] = 0
-    out[:] = cols.T
 
 
 def _text_cells(col, start, stop, quote):
@@ -164,45 +163,67 @@ def write_delimited(columns, stream, sep=",", header=True):
 
     Vectorised: each chunk of rows is laid out as one NUL-filled byte block (columns side by side
     with the separators) and the NULs are squeezed out, so a million rows cost no per-row Python.
+    A large output formats the next chunk on a second thread while this one is written (numpy
+    and the file write release the GIL); the bytes are the same either way.
     """
     quote = _quote_csv if sep == "," else _quote_tsv
     out = _ByteSink(stream)
     if header:
         out.write((sep.join(quote(c.name) for c in columns) + "\n").encode("utf-8"))
     n = next((r for r in map(_rows, columns) if r is not None), 0)
-    for start in range(0, n, CHUNK_ROWS):
-        stop = min(n, start + CHUNK_ROWS)
-        cells = []
-        for col in columns:
-            if col.kind == "str":
-                block = _text_cells(col, start, stop, quote)
-                cells.append((block.shape[1], block, None))
-            else:
-                x = np.asarray(col.values[start:stop], dtype=float)
-                d = 0 if col.kind == "int" else col.kind
-                if x.size and (x.strides[0] == 0 or (x == x[0]).all()):
-                    # one value down the whole chunk (a condition constant over the route):
-                    # format it once
-                    one = np.zeros((1, _number_width(x[:1], d)[0]), dtype=np.uint8)
-                    _fill_number(one, x[:1], d, _number_width(x[:1], d)[1])
-                    cells.append((one.shape[1], one, None))
-                    continue
-                width, ndig = _number_width(x, d)
-                cells.append((width, x, (d, ndig)))
-        total = sum(w for w, _, _ in cells) + len(cells)
-        buf = np.zeros((stop - start, total), dtype=np.uint8)
-        c = 0
-        for i, (w, data, num_spec) in enumerate(cells):
-            if num_spec is None:
-                buf[:, c:c + w] = data
-            else:
-                _fill_number(buf[:, c:c + w], data, *num_spec)
-            c += w
-            buf[:, c] = ord(sep) if i < len(cells) - 1 else ord("\n")
-            c += 1
-        flat = buf.ravel()
-        out.write(flat[flat != 0].tobytes())
+    starts = range(0, n, CHUNK_ROWS)
+    if len(starts) <= 1:
+        for start in starts:
+            out.write(_chunk_bytes(columns, start, min(n, start + CHUNK_ROWS), quote, sep))
+    else:
+        from collections import deque
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            pending = deque()
+            for start in starts:
+                pending.append(pool.submit(_chunk_bytes, columns, start, min(n, start + CHUNK_ROWS),
+                                           quote, sep))
+                if len(pending) > 2:  # bounded look-ahead: at most three chunks in memory
+                    out.write(pending.popleft().result())
+            while pending:
+                out.write(pending.popleft().result())
     out.close()
+
+
+def _chunk_bytes(columns, start, stop, quote, sep):
+    """The UTF-8 text of rows start:stop."""
+    cells = []
+    for col in columns:
+        if col.kind == "str":
+            block = _text_cells(col, start, stop, quote)
+            cells.append((block.shape[1], block, None))
+            continue
+        x = np.asarray(col.values[start:stop], dtype=float)
+        d = 0 if col.kind == "int" else col.kind
+        if x.size and (x.strides[0] == 0 or (x == x[0]).all()):
+            # one value down the whole chunk (a condition constant over the route): format it once
+            width, ndig = _number_width(x[:1], d)
+            one = np.zeros((width, 1), dtype=np.uint8)
+            _fill_number(one, x[:1], d, ndig)
+            cells.append((width, one.T, None))
+            continue
+        width, ndig = _number_width(x, d)
+        cells.append((width, x, (d, ndig)))
+    total = sum(w for w, _, _ in cells) + len(cells)
+    # laid out transposed (one output cell per row) so that every digit is written into a
+    # contiguous row; one transpose at the end makes the text
+    block = np.zeros((total, stop - start), dtype=np.uint8)
+    c = 0
+    for i, (w, data, num_spec) in enumerate(cells):
+        if num_spec is None:
+            block[c:c + w] = data.T
+        else:
+            _fill_number(block[c:c + w], data, *num_spec)
+        c += w
+        block[c] = ord(sep) if i < len(cells) - 1 else ord("\n")
+        c += 1
+    return np.ascontiguousarray(block.T).tobytes().translate(None, b"\0")
 
 
 class _ByteSink:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from array import array
 from dataclasses import dataclass, field
 
@@ -54,13 +55,17 @@ class Route:
         return len(self.lat) - 1
 
 
+_NON_SPACE = re.compile(r"\S")
+
+
 def detect_format(path, text: str) -> str:
     """csv, gpx or geojson, from the extension, else from the first non-blank character."""
     if path != "-":
         ext = os.path.splitext(str(path))[1].lower()
         if ext in ROUTE_EXTENSIONS:
             return ROUTE_EXTENSIONS[ext]
-    head = text.lstrip()[:1]
+    first = _NON_SPACE.search(text)  # no copy of a large text
+    head = first.group() if first else ""
     if head == "<":
         return "gpx"
     if head in ("{", "["):
@@ -72,7 +77,8 @@ def read_routes(path, input_format=None) -> list[Route]:
     """Every route in the file at ``path`` (``"-"``: stdin). GPX and GeoJSON may hold several."""
     data, label = read_bytes(path)
     text = decode(data, label)
-    if not text.strip():
+    del data  # the text is all that is needed from here on (a large route holds both otherwise)
+    if not text or text.isspace():
         raise InputError(label, expected="is empty: expected a route (CSV with lat,lon; GPX; GeoJSON)")
     form = input_format or detect_format(path, text)
     base = label if path == "-" else str(path)
@@ -120,8 +126,14 @@ def read_csv(text: str, label: str, name: str) -> Route:
         elif i not in (ilat, ilon, iname):
             warnings.append(f"{label}:{hline}: unknown column {raw[i].strip()!r} ignored")
     ncol = len(header)
-    lats, lons, lines = array("d"), array("d"), array("l")
-    names = []
+    fast = None if conds or hline != 1 else _fast_columns(text, ncol, ilat, ilon, iname)
+    if fast is not None:
+        lats, lons, names = fast
+        lines = array("l", range(2, len(lats) + 2))
+        records = ()
+    else:
+        lats, lons, lines = array("d"), array("d"), array("l")
+        names = []
     cvals = {i: array("d") for i in conds}
     for line, row in records:
         if len(row) != ncol:
@@ -157,10 +169,51 @@ def read_csv(text: str, label: str, name: str) -> Route:
             row = next(r for n, r in csv_records(text, label) if n == line)
             _angle(row[icol], kind, label, line, header[icol])
             raise InputError(label, line, header[icol], message=f"is out of range [{lo:g}, {hi:g}]")
-    names = [clean_text(n) for n in names] if iname is not None else [""] * len(lat)
+    if iname is None:
+        names = [""] * len(lat)
+    elif not "".join(names).isprintable():  # one check for the whole column, then name by name
+        names = [clean_text(n) for n in names]
     conditions = {f: np.frombuffer(cvals[i], dtype=float) for i, f in conds.items()}
     route = Route(label, name, lat, normalize_longitudes(lon), names, where, None, conditions, warnings)
     return _finish(route)
+
+
+def _fast_columns(text, ncol, ilat, ilon, iname, chunk_chars=1 << 20):
+    """Latitudes, longitudes and names of a plain CSV, column by column; None when the file is
+    not plain enough for that (then the csv-module path reads it and reports any problem).
+
+    Plain: the header on line 1, then one record a line, no quotes, comments, blank lines or
+    underscores, every row with ``ncol`` fields and decimal positions. Each chunk of about a
+    megabyte is split into cells at once and its columns converted with ``float`` in bulk, which
+    is about three times faster than a csv.reader loop over a million rows.
+    """
+    if '"' in text or "#" in text or "_" in text:
+        return None
+    if "\r" in text:
+        text = text.replace("\r\n", "\n")
+        if "\r" in text:
+            return None
+    pos = text.find("\n") + 1  # the records start after the header (on line 1)
+    stop = len(text.rstrip("\n"))
+    if pos <= 0 or pos >= stop or text.find("\n\n", pos, stop) >= 0:
+        return None
+    lats, lons, names = array("d"), array("d"), []
+    while pos < stop:
+        end = text.find("\n", min(pos + chunk_chars, stop), stop)
+        end = stop if end < 0 else end
+        chunk = text[pos:end]
+        pos = end + 1
+        cells = chunk.replace("\n", ",").split(",")
+        if len(cells) != (chunk.count("\n") + 1) * ncol:
+            return None
+        try:
+            lats.extend(map(float, cells[ilat::ncol]))
+            lons.extend(map(float, cells[ilon::ncol]))
+        except ValueError:
+            return None
+        if iname is not None:
+            names.extend(map(str.strip, cells[iname::ncol]))
+    return lats, lons, names
 
 
 _RANGES = {"lat": (-90.0, 90.0), "lon": (-180.0, 360.0)}
@@ -254,7 +307,8 @@ def _finish(route: Route) -> Route:
     if n < 2:
         raise InputError(route.source, expected=f"has {n} distinct waypoint{'s' if n != 1 else ''}: "
                                                 "expected at least 2 to make a leg")
-    route.names = [nm or f"WP{i + 1}" for i, nm in enumerate(route.names)]
+    if not all(route.names):
+        route.names = [nm or f"WP{i + 1}" for i, nm in enumerate(route.names)]
     return route
 
 
@@ -262,11 +316,18 @@ def _same_place(lat, lon):
     """For each waypoint after the first: is it within about 1 m of the one before?
 
     Compared on the unit sphere, so that 0 and 360, -180 and 180, or any two longitudes at a pole
-    are the same place (a leg of zero length has no course)."""
-    phi, lam = np.radians(lat), np.radians(lon)
-    xyz = np.stack((np.cos(phi) * np.cos(lam), np.cos(phi) * np.sin(lam), np.sin(phi)))
-    chord = np.sqrt(((xyz[:, 1:] - xyz[:, :-1]) ** 2).sum(axis=0))
-    return chord < 1.0 / 6_371_000.0
+    are the same place (a leg of zero length has no course). Only pairs whose latitudes differ by
+    less than 1e-4 deg (11 m) can be that close, and only those are worked out."""
+    same = np.abs(np.diff(lat)) < 1e-4
+    i = np.flatnonzero(same)
+    if len(i):
+        phi1, lam1 = np.radians(lat[i]), np.radians(lon[i])
+        phi2, lam2 = np.radians(lat[i + 1]), np.radians(lon[i + 1])
+        dx = np.cos(phi2) * np.cos(lam2) - np.cos(phi1) * np.cos(lam1)
+        dy = np.cos(phi2) * np.sin(lam2) - np.cos(phi1) * np.sin(lam1)
+        dz = np.sin(phi2) - np.sin(phi1)
+        same[i] = np.sqrt(dx * dx + dy * dy + dz * dz) < 1.0 / 6_371_000.0
+    return same
 
 
 def _where(route, i):
