@@ -40,6 +40,7 @@ def main():
     # An installed package has its bytecode compiled by pip; an editable checkout under
     # PYTHONDONTWRITEBYTECODE would recompile windcur at every start. Compile it once, as pip does.
     import compileall
+
     import windcur
 
     compileall.compile_dir(windcur.__path__[0], quiet=1)
