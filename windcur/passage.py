@@ -3,9 +3,9 @@
 Pure computation on arrays (pyproj's geodesics, the model, the triangle); it reads no files and
 prints nothing. For conditions that do not depend on time everything is one vectorised pass. A
 timed schedule makes a segment's conditions depend on when the ship gets there, which depends on
-the speed over ground before it: that is solved by a fixed-point iteration of the same
-vectorised pass over the whole route (O(N) per pass; it stops as soon as no segment changes its
-schedule row, usually after 2-3 passes).
+the speed over ground before it: :func:`_timed_rows` walks forward through the schedule, one
+schedule row at a time, evaluating segments in vectorised blocks (O(N + rows) in all), and then
+the whole route is computed in one pass with the rows found.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from windcur.navigation import current_triangle, dr_offset
 
 FIELDS = ("wind_speed_ms", "wind_from_deg", "wave_height_m", "wave_period_s", "wave_current_kn",
           "current_set_deg", "current_drift_kn")
-MAX_PASSES = 60
+FIRST_BLOCK = 64  #: segments evaluated at once when the timed walk starts a schedule row
 
 
 class UsageProblem(WindcurError):
@@ -81,9 +81,10 @@ def _legs_text(legs):
     return ("leg " if len(legs) == 1 else "legs ") + ", ".join(parts)
 
 
-def _layer(n, conditions, route, segs, schedule=None, rows=None):
+def _layer(legs, conditions, route, schedule=None, rows=None):
     """Per-segment conditions: command line, overlaid by the schedule row, overlaid by the
-    route's own columns for the leg (the most specific source wins, cell by cell).
+    route's own columns for the leg (the most specific source wins, cell by cell). ``legs`` are
+    the segments' 0-based leg indices; ``rows`` their schedule rows (an array, or one row for all).
 
     A condition that is the same on every segment stays a 0-d value (NaN when not given), so
     the model computes it once instead of once per segment."""
@@ -100,15 +101,15 @@ def _layer(n, conditions, route, segs, schedule=None, rows=None):
             s = schedule.fields[f][rows]
             arr = np.where(np.isnan(s), arr, s)
         if f in wp:
-            w = wp[f][segs.leg]
+            w = wp[f][legs]
             arr = np.where(np.isnan(w), arr, w)
         out[f] = arr
     return out
 
 
-def _evaluate(segs, cond, ship, deflection):
-    """Wind current, background current, total and the triangle for every segment."""
-    lat = segs.mid_lat_deg
+def _evaluate(lat, course, cond, ship, deflection):
+    """Wind current, background current, total and the triangle for segments with midpoints at
+    latitudes ``lat`` on tracks ``course``."""
     near = np.abs(lat) < K.MIN_ABS_LATITUDE_DEG
     lat_eval = np.where(near, np.where(lat < 0, -K.MIN_ABS_LATITUDE_DEG, K.MIN_ABS_LATITUDE_DEG), lat)
     wc = wind_current(lat_eval, cond["wind_speed_ms"], wave_height_m=cond["wave_height_m"],
@@ -126,7 +127,7 @@ def _evaluate(segs, cond, ship, deflection):
         north = wind_drift * np.cos(np.radians(wind_set)) + bg_drift * np.cos(np.radians(bg_set))
         total_drift = np.hypot(east, north)
         total_set = np.where(total_drift > 0, _wrap360(np.degrees(np.arctan2(east, north))), wind_set)
-    tri = current_triangle(segs.course_deg, ship.speed_kn, total_set, total_drift)
+    tri = current_triangle(course, ship.speed_kn, total_set, total_drift)
     return {
         "wc": wc,
         "flags": wc.flags | np.where(near, LAT_CLAMPED, 0),
@@ -155,29 +156,11 @@ def plan(route, ship: Ship, conditions: Conditions, schedule=None, max_leg_nm=60
     vs = ship.speed_kn
     rows = None
     if schedule is not None:
-        rows = _schedule_rows(schedule, route, segs, ship, dist / vs)
-
-    cond = _layer(n, conditions, route, segs, schedule, rows)
+        rows = _schedule_rows(schedule, route, segs, ship, conditions, dist / vs)
+    cond = _layer(segs.leg, conditions, route, schedule, rows)
     _require_wind(cond, route, segs, schedule)
-    res = _evaluate(segs, cond, ship, conditions.deflection_deg)
+    res = _evaluate(segs.mid_lat_deg, segs.course_deg, cond, ship, conditions.deflection_deg)
     warnings = []
-    if schedule is not None and schedule.kind == "time":
-        t0 = ship.depart.timestamp()
-        for _ in range(MAX_PASSES):
-            hours = np.where(res["tri"].feasible, dist / np.where(res["tri"].feasible, res["tri"].sog_kn, 1.0),
-                             dist / vs)
-            start = np.concatenate(([0.0], np.cumsum(hours)[:-1]))
-            new_rows = np.searchsorted(schedule.keys, t0 + (start + hours / 2) * 3600.0, side="right") - 1
-            if np.array_equal(new_rows, rows):
-                break
-            rows = new_rows
-            cond = _layer(n, conditions, route, segs, schedule, rows)
-            _require_wind(cond, route, segs, schedule)
-            res = _evaluate(segs, cond, ship, conditions.deflection_deg)
-        else:
-            warnings.append(f"{route.source}: the schedule rows of some segments did not settle after "
-                            f"{MAX_PASSES} passes (the ship reaches a schedule boundary at a segment's "
-                            "midpoint); the last pass is used")
 
     tri = res["tri"]
     if not tri.feasible.all():
@@ -291,8 +274,8 @@ def eta_strings(depart, elapsed_h):
     return np.char.add(np.datetime_as_string(minutes, unit="m"), "Z")
 
 
-def _schedule_rows(schedule, route, segs, ship, dr_hours):
-    """First guess of each segment's schedule row, after checking the schedule fits the route."""
+def _schedule_rows(schedule, route, segs, ship, conditions, dr_hours):
+    """The schedule row of each segment, after checking that the schedule fits the route."""
     line0 = schedule.lines[0]
     if schedule.kind == "leg":
         too_far = schedule.keys > route.legs
@@ -320,8 +303,56 @@ def _schedule_rows(schedule, route, segs, ship, dr_hours):
                          f"is after the departure {_iso(dep)}: {_legs_text(legs)} of {route.name} "
                          f"(from {route.names[0]}) would have no conditions from {_iso(dep)} to "
                          f"{_iso(first)}: expected a first row at or before the departure")
-    start = np.concatenate(([0.0], np.cumsum(dr_hours)[:-1]))
-    return np.searchsorted(schedule.keys, t0 + (start + dr_hours / 2) * 3600.0, side="right") - 1
+    return _timed_rows(schedule, route, segs, ship, conditions, t0)
+
+
+def _timed_rows(schedule, route, segs, ship, conditions, t0):
+    """Schedule rows of a timed schedule: each segment takes the row in force when the ship
+    reaches its midpoint, the time following from the speeds over ground before it.
+
+    A forward walk, one schedule row at a time: from the first segment not yet placed, a block
+    of segments is evaluated with the current row (vectorised) and every segment whose midpoint
+    the ship reaches before the next row's time keeps it; the first that it reaches later goes on
+    with the row in force at its start (or, if that is still the same row, at its midpoint). Blocks double while a row lasts, so the walk costs
+    O(segments + schedule rows) evaluations. When a midpoint falls at a boundary both ways (with
+    the earlier row the ship gets there after the change, with the later one before it), the
+    later row is taken.
+    """
+    keys = schedule.keys
+    n = len(segs.leg)
+    dist = segs.distance_nm
+    rows = np.empty(n, dtype=np.int64)
+    j, t = 0, t0
+    r = int(np.searchsorted(keys, t0, side="right")) - 1
+    block = FIRST_BLOCK
+    while j < n:
+        stop = min(n, j + block)
+        cond = _layer(segs.leg[j:stop], conditions, route, schedule, r)
+        res = _evaluate(segs.mid_lat_deg[j:stop], segs.course_deg[j:stop], cond, ship,
+                        conditions.deflection_deg)
+        sog = res["tri"].sog_kn
+        # an infeasible segment is reported by the final pass; here it moves at its DR speed
+        hours = dist[j:stop] / np.where(np.isfinite(sog), sog, ship.speed_kn)
+        starts = t + np.concatenate(([0.0], np.cumsum(hours)[:-1])) * 3600.0
+        mids = starts + hours * 1800.0
+        next_key = keys[r + 1] if r + 1 < len(keys) else np.inf
+        later = mids >= next_key
+        if not later.any():
+            rows[j:stop] = r
+            t = starts[-1] + hours[-1] * 3600.0
+            j = stop
+            block *= 2
+            continue
+        m = int(np.argmax(later))
+        rows[j:j + m] = r
+        t = starts[m]
+        j += m
+        # the row in force when the ship starts that segment, if it changed on the way there;
+        # else (it changes before the midpoint) the row in force at the midpoint
+        at_start = int(np.searchsorted(keys, t, side="right")) - 1
+        r = at_start if at_start > r else int(np.searchsorted(keys, mids[m], side="right")) - 1
+        block = FIRST_BLOCK
+    return rows
 
 
 def _require_wind(cond, route, segs, schedule):
