@@ -39,7 +39,7 @@ def _reference_rows(route, sched, speed):
     rows = []
     for j in range(len(route.lat) - 1):
         az, _, d = g.inv(route.lon[j], route.lat[j], route.lon[j + 1], route.lat[j + 1])
-        mlon, mlat, baz = g.fwd(route.lon[j], route.lat[j], az, d / 2)
+        _, mlat, baz = g.fwd(route.lon[j], route.lat[j], az, d / 2)
         course = (baz + 180.0) % 360.0
         dist_nm = d / 1852.0
         r = int(np.searchsorted(sched.keys, t, side="right")) - 1
