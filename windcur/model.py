@@ -162,12 +162,15 @@ def wind_current(
         [WAVE_GIVEN, WAVE_STOKES, WAVE_EMPIRICAL],
         WAVE_CALIBRATION,
     )
+    if np.ndim(source) == 0:  # one source for every element: no selection to make
+        vw = (vw_given, stokes, empirical, cal)[int(source)]
+    else:
+        vw = np.select(
+            [source == WAVE_GIVEN, source == WAVE_STOKES, source == WAVE_EMPIRICAL],
+            [np.broadcast_to(x, shape) for x in (vw_given, stokes, empirical)],
+            np.broadcast_to(cal, shape),
+        )
     source = np.broadcast_to(source, shape)
-    vw = np.select(
-        [source == WAVE_GIVEN, source == WAVE_STOKES, source == WAVE_EMPIRICAL],
-        [np.broadcast_to(x, shape) for x in (vw_given, stokes, empirical)],
-        np.broadcast_to(cal, shape),
-    )
     is_cal = source == WAVE_CALIBRATION
     flags = flags | np.where(is_cal, WAVE_CAL, 0) | np.where(is_cal & extrap, WAVE_CAL_EXTRAP, 0)
     if ship:
@@ -182,7 +185,8 @@ def wind_current(
     angle = P.summed_angle(vw, v_ek, ekman_angle)  # eqn 18 (corrected)
 
     def full(x):
-        return np.broadcast_to(np.asarray(x, dtype=float), shape)
+        x = np.asarray(x, dtype=float)
+        return x if x.shape == shape else np.broadcast_to(x, shape)
 
     return WindCurrent(
         drag_coefficient=full(cd),
