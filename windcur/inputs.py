@@ -119,6 +119,17 @@ def csv_records(text: str, label=None):
                          message=f"is not valid CSV ({e}): expected comma-separated values") from None
 
 
+def csv_header(text: str, label, expected):
+    """The records of a CSV after its header: (records, header line, header as written, header
+    lower-cased and stripped). A file with no record raises :class:`InputError`."""
+    records = csv_records(text, label)
+    first = next(records, None)
+    if first is None:
+        raise InputError(label, expected=f"has no CSV rows: expected {expected}")
+    hline, raw = first
+    return records, hline, raw, [h.strip().lower() for h in raw]
+
+
 def strict_float(text) -> float:
     """``float(text)`` without Python's extras that no data file means: ``1_000`` is refused.
 

@@ -21,6 +21,7 @@ from windcur.errors import InputError, ValueProblem
 from windcur.inputs import (
     CONDITION_FIELDS,
     condition,
+    csv_header,
     csv_records,
     decode,
     read_bytes,
@@ -103,12 +104,7 @@ def _column(header, names):
 
 def read_csv(text: str, label: str, name: str) -> Route:
     """A CSV route: a header with ``lat`` and ``lon`` (optional ``name`` and condition columns)."""
-    records = csv_records(text, label)
-    first = next(records, None)
-    if first is None:
-        raise InputError(label, expected="has no CSV rows: expected a header with lat and lon")
-    hline, raw = first
-    header = [h.strip().lower() for h in raw]
+    records, hline, raw, header = csv_header(text, label, "a header with lat and lon")
     ilat, ilon, iname = _column(header, _LAT_NAMES), _column(header, _LON_NAMES), _column(header, _NAME_NAMES)
     if ilat is None or ilon is None:
         missing = "lat" if ilat is None else "lon"

@@ -14,7 +14,7 @@ from datetime import datetime, timezone
 import numpy as np
 
 from windcur.errors import InputError
-from windcur.inputs import CONDITION_FIELDS, condition, csv_records, decode, number, read_bytes
+from windcur.inputs import CONDITION_FIELDS, condition, csv_header, decode, number, read_bytes
 
 KN = 1852.0 / 3600.0
 
@@ -59,21 +59,12 @@ def parse_time(text: str) -> datetime:
     return t
 
 
-def format_time(t: datetime) -> str:
-    return t.astimezone(timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
-
-
 def read_schedule(path) -> Schedule:
     data, label = read_bytes(path)
     text = decode(data, label, "a schedule CSV")
     if not text.strip():
         raise InputError(label, expected="is empty: expected a schedule CSV with a time or leg column")
-    records = csv_records(text, label)
-    first = next(records, None)
-    if first is None:
-        raise InputError(label, expected="has no CSV rows: expected a header with a time or leg column")
-    hline, raw = first
-    header = [h.strip().lower() for h in raw]
+    records, hline, raw, header = csv_header(text, label, "a header with a time or leg column")
     if "time" in header and "leg" in header:
         raise InputError(label, hline, message="has both 'time' and 'leg' columns: expected one of them")
     if "time" not in header and "leg" not in header:
