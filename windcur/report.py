@@ -418,7 +418,10 @@ def _table_current(rec, rows, stream):
               rec["wave_current_source"])
     t.add_row("[bold]Summed[/bold]", f"[bold]{fmt(rec['speed_kn'], 3)}[/bold]", fmt(rec["angle_deg"], 1),
               fmt(rec["set_deg"], 1), "eqs. 17, 18 (corrected)")
-    t.add_row("Handbook rule", fmt(rec["handbook_speed_kn"], 3), "18–40", "—",
+    from windcur.constants import HANDBOOK_DEFLECTION_RANGE_DEG
+
+    lo, hi = HANDBOOK_DEFLECTION_RANGE_DEG
+    t.add_row("Handbook rule", fmt(rec["handbook_speed_kn"], 3), f"{lo:g}–{hi:g}", "—",
               "eq. 1, for comparison")
     con.print(t)
     con.print(f"C_D = {rec['drag_coefficient']:.6f}   D_E = {rec['ekman_depth_m']:.1f} m   "

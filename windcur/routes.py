@@ -30,7 +30,6 @@ from windcur.inputs import (
 from windcur.positions import parse_angle
 
 ROUTE_EXTENSIONS = {".csv": "csv", ".txt": "csv", ".gpx": "gpx", ".geojson": "geojson", ".json": "geojson"}
-FORMATS = ("csv", "gpx", "geojson")
 
 _LAT_NAMES = ("lat", "latitude", "lat_deg")
 _LON_NAMES = ("lon", "long", "lng", "longitude", "lon_deg")
