@@ -170,8 +170,12 @@ class WindcurGroup(click.Group):
         except WindcurError as e:
             click.echo(f"Error: {e}", err=True)
             code = int(e.exit_status)
-        except BrokenPipeError:
+        except BrokenPipeError:  # the reader went away (| head): nothing to say
             _silence_stdout()
+            code = ExitStatus.DATA_ERROR
+        except OSError as e:  # a full disk, a closed terminal: the output could not be written
+            where = e.filename or "<stdout>"
+            click.echo(f"Error: {where}: cannot write: {e.strerror or e}", err=True)
             code = ExitStatus.DATA_ERROR
         except KeyboardInterrupt:
             click.echo("Error: interrupted", err=True)

@@ -17,6 +17,12 @@ class WindcurError(Exception):
     exit_status = ExitStatus.DATA_ERROR
 
 
+class UsageProblem(WindcurError):
+    """A combination of options that cannot work (exit status 2)."""
+
+    exit_status = ExitStatus.USAGE_ERROR
+
+
 class InputError(WindcurError):
     """A value read from a file (or stdin) that cannot be used.
 

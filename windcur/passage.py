@@ -17,19 +17,13 @@ import numpy as np
 
 from windcur import constants as K
 from windcur import geodesy
-from windcur.errors import ExitStatus, InfeasibleLeg, InputError, WindcurError
+from windcur.errors import InfeasibleLeg, InputError, UsageProblem
 from windcur.model import LAT_CLAMPED, WAVE_CAL_EXTRAP, wind_current
 from windcur.navigation import current_triangle, dr_offset
 
 FIELDS = ("wind_speed_ms", "wind_from_deg", "wave_height_m", "wave_period_s", "wave_current_kn",
           "current_set_deg", "current_drift_kn")
 FIRST_BLOCK = 64  #: segments evaluated at once when the timed walk starts a schedule row
-
-
-class UsageProblem(WindcurError):
-    """A combination of options that cannot work (exit status 2)."""
-
-    exit_status = ExitStatus.USAGE_ERROR
 
 
 @dataclass(frozen=True)

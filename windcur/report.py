@@ -24,10 +24,11 @@ def num(x, digits):
     if x is None:
         return None
     x = float(x)
-    if math.isnan(x):
+    if not math.isfinite(x):
         return None
-    r = round(x, digits)
-    return 0.0 if r == 0 else r  # no "-0.0"
+    scale = 10.0**digits
+    r = math.floor(abs(x) * scale + 0.5) / scale  # half away from zero: the rule of the CSV writer
+    return 0.0 if r == 0 else math.copysign(r, x)  # no "-0.0"
 
 
 def nums(xs, digits):
@@ -114,7 +115,7 @@ def _number_width(x, decimals):
     """Cells needed by :func:`_fill_number` for the finite values of ``x``."""
     finite = np.isfinite(x)
     top = float(np.abs(x[finite]).max()) if finite.any() else 0.0
-    ndig = max(decimals + 1, len(str(round(top * 10.0**decimals))))
+    ndig = max(decimals + 1, len(str(int(math.floor(top * 10.0**decimals + 0.5)))))
     return 1 + ndig + (1 if decimals else 0), ndig
 
 
@@ -122,11 +123,12 @@ def _fill_number(cols, x, decimals, ndig):
     """Write fixed-point numbers into ``cols``, a NUL-filled uint8 block laid out one output
     cell per row (width, rows), right-aligned; NaN entries stay empty.
 
-    The vectorised equivalent of ``"%.{decimals}f" % x`` (rounding half away from zero on the
-    scaled value instead of printf's exact-binary rounding, which can differ in the last digit).
+    The vectorised equivalent of ``"%.{decimals}f" % x``, rounding half away from zero on the
+    scaled value (as :func:`num` does for JSON, so that every format prints the same digits;
+    printf's exact-binary rounding can differ in the last digit).
     """
     bad = ~np.isfinite(x)
-    scaled = np.round(np.abs(np.where(bad, 0.0, x)) * 10.0**decimals)
+    scaled = np.floor(np.abs(np.where(bad, 0.0, x)) * 10.0**decimals + 0.5)  # half away from 0
     rem = scaled.astype(np.uint32 if (scaled.max() if scaled.size else 0) < 2**32 else np.uint64)
     neg = (x < 0) & (rem > 0)
     pos = cols.shape[0] - 1
@@ -262,22 +264,56 @@ def write_json(obj, stream):
 def atomic_output(path):
     """A text stream for ``path`` that appears there only if the block succeeds.
 
-    Writes to a temporary file in the same directory and renames it into place; on any error
-    the temporary file is removed and ``path`` is left as it was.
+    A regular file (or a new one) is written to a temporary file in the same directory and
+    renamed into place; on any error the temporary file is removed and ``path`` is left as it
+    was. A symbolic link is followed, so its target is what gets replaced; the new file takes the
+    old one's permissions, or the umask's. Anything that is not a regular file (``/dev/stdout``,
+    a named pipe) is written directly: it cannot be renamed over.
     """
+    import stat
     import tempfile
 
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".windcur-", suffix=".tmp", dir=directory)
+    from windcur.errors import UsageProblem
+
     try:
+        mode = os.stat(path).st_mode  # through any symbolic link
+    except FileNotFoundError:
+        mode = None
+    if mode is not None and not stat.S_ISREG(mode):
+        if stat.S_ISDIR(mode):
+            raise UsageProblem(f"--output {path}: is a directory: expected a file name")
+        try:
+            with open(path, "w", encoding="utf-8", newline="") as stream:
+                yield stream
+        except OSError as e:
+            e.filename = e.filename or path  # for the message: which output failed
+            raise
+        return
+    target = os.path.realpath(path)
+    directory = os.path.dirname(target)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".windcur-", suffix=".tmp", dir=directory)
+    except FileNotFoundError:
+        raise UsageProblem(f"--output {path}: the directory {directory} does not exist") from None
+    except PermissionError:
+        raise UsageProblem(f"--output {path}: the directory {directory} is not writable") from None
+    try:
+        if mode is None:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+        else:
+            os.chmod(tmp, stat.S_IMODE(mode))
         with os.fdopen(fd, "w", encoding="utf-8", newline="") as stream:
             yield stream
-        os.replace(tmp, path)
-    except BaseException:
+        os.replace(tmp, target)
+    except BaseException as e:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(e, OSError):
+            e.filename = e.filename or path
         raise
 
 
@@ -291,6 +327,13 @@ def console(stream, width=None):
     isatty = hasattr(stream, "isatty") and stream.isatty()
     return Console(file=stream, width=width or (None if isatty else 132), soft_wrap=False,
                    force_terminal=None if isatty else False, highlight=False)
+
+
+def esc(text):
+    """User text (names, paths, messages) for a rich cell: shown as written, never as markup."""
+    from rich.markup import escape
+
+    return escape(str(text))
 
 
 def fmt(x, digits, unit=""):
@@ -580,6 +623,8 @@ def _records(cols):
             lists.append([c.values or None] * n)
         elif c.kind == "int":
             lists.append(np.asarray(c.values).astype(int).tolist())
+        elif c.name == "flags":  # a list of codes, as `windcur current` gives them
+            lists.append([v.split(";") if v else [] for v in c.values])
         elif c.kind == "str":
             vals = c.values.tolist() if isinstance(c.values, np.ndarray) else c.values
             lists.append([v if v != "" else None for v in vals])
@@ -632,7 +677,8 @@ def write_passage_table(p, stream):
     con = console(stream)
     s = p.seg
     r = p.route
-    title = f"{r.name}: {r.legs} legs, {p.summary['distance_nm']:.1f} nm at {p.ship.speed_kn:g} kn"
+    title = (f"{esc(r.name)}: {r.legs} leg{'s' if r.legs != 1 else ''}, "
+             f"{p.summary['distance_nm']:.1f} nm at {p.ship.speed_kn:g} kn")
     from rich import box
 
     t = Table(title=title, title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False)
@@ -662,7 +708,7 @@ def write_passage_table(p, stream):
         rows.append((
             str(leg) if first else "",
             f"{int(s['segment'][i])}/{int(s['segments_in_leg'][i])}",
-            f"{r.names[leg - 1]} → {r.names[leg]}" if first else "",
+            esc(f"{r.names[leg - 1]} → {r.names[leg]}") if first else "",
             fmt(s["distance_nm"][i], 1), fmt(s["course_deg"][i], 1),
             f"{fmt(s['wind_speed_ms'][i], 1)} @ {fmt(s['wind_from_deg'][i], 0):>3}",
             f"{fmt(setcol[i], 0):>3} / {fmt(driftcol[i], 2)}",
@@ -773,9 +819,9 @@ def write_batch_summary(rows, stream, form):
             t.add_column(name, justify="left" if name in ("route", "status") else "right", overflow="fold")
         for r in rows:
             ok = r["status"] == "ok"
-            t.add_row(r["route"], str(r["legs"]) if ok else "—", fmt(r["distance_nm"], 1),
+            t.add_row(esc(r["route"]), str(r["legs"]) if ok else "—", fmt(r["distance_nm"], 1),
                       fmt(r["time_planned_h"], 2), fmt(r["time_corrected_h"], 2),
-                      fmt(r["eta_error_h"], 2), "ok" if ok else f"[red]error[/red]: {r['error']}")
+                      fmt(r["eta_error_h"], 2), "ok" if ok else f"[red]error[/red]: {esc(r['error'])}")
         con.print(t)
 
 
@@ -806,7 +852,7 @@ def write_sweep(rec, stream, form):
     from rich.table import Table
 
     con = console(stream)
-    head = rec.get("route") or "Table 3"
+    head = esc(rec["route"]) if rec.get("route") else "Table 3"
     t = Table(title=f"{head}: ETA error of an unaccounted current, {rec['distance_nm']:.0f} nm at "
                     f"{rec['speed_kn']:g} kn", title_justify="left")
     t.add_column("")

@@ -7,7 +7,7 @@ failed input through ``error`` and returns the exit status.
 
 from __future__ import annotations
 
-from windcur.errors import ExitStatus, WindcurError
+from windcur.errors import ExitStatus, UsageProblem, WindcurError
 
 
 class NothingSucceeded(Exception):
@@ -92,8 +92,6 @@ def run_routes(inputs, stream, form, *, speed, draught, depart, conditions, sche
                 try:
                     v = speed if speed is not None else r.speed_kn
                     if v is None:
-                        from windcur.passage import UsageProblem
-
                         raise UsageProblem(f"{r.source}: no speed: give --speed KN (the route has no "
                                            "planned speed)")
                     ship = ship_cls(speed_kn=v, draught_m=draught, depart=depart)
