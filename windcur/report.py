@@ -115,7 +115,7 @@ def _number_width(x, decimals):
     """Cells needed by :func:`_fill_number` for the finite values of ``x``."""
     finite = np.isfinite(x)
     top = float(np.abs(x[finite]).max()) if finite.any() else 0.0
-    ndig = max(decimals + 1, len(str(int(math.floor(top * 10.0**decimals + 0.5)))))
+    ndig = max(decimals + 1, len(str(math.floor(top * 10.0**decimals + 0.5))))
     return 1 + ndig + (1 if decimals else 0), ndig
 
 
