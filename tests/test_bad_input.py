@@ -184,10 +184,37 @@ def test_negative_speed_is_a_usage_error(runner):
                          "--wind-from", "60"), 2, "--speed")
 
 
-def test_schedule_with_wind_is_a_usage_error(runner):
+def test_schedule_with_sweep_is_a_usage_error(runner):
+    """A sweep is a constant wind; a schedule with it cannot mean anything. (--wind with a
+    schedule is a fallback for rows without wind: see test_route_cli.)"""
     sched = SAMPLE_ROUTE.parent / "schedules" / "gibraltar-anegada.csv"
-    result = run(runner, "route", SAMPLE_ROUTE, *SCHEDULE_ARGS, "--schedule", sched, "--wind", "10")
+    result = run(runner, "route", SAMPLE_ROUTE, *SCHEDULE_ARGS, "--schedule", sched,
+                 "--sweep-wind", "10,15", "--wind-from", "60")
     assert_one_error(result, 2, "--schedule")
+
+
+def test_wave_period_without_height_is_a_usage_error(runner):
+    result = run(runner, "current", "--lat", "30", "--wind", "10", "--wave-period", "8")
+    assert_one_error(result, 2, "--wave-period")
+
+
+def test_breaking_wave_is_a_usage_error(runner):
+    """H = 30 m with T = 1 s (lambda = 1.56 m) is H/lambda = 19: far past the 1/7 at which waves
+    break."""
+    result = run(runner, "current", "--lat", "30", "--wind", "10", "--wave-height", "30",
+                 "--wave-period", "1")
+    assert_one_error(result, 2, "steeper than the 1/7")
+
+
+@pytest.mark.parametrize("args, name", [
+    (("current", "--lat", "30", "--wind", "1e300"), "--wind"),
+    (("current", "--lat", "30", "--wind", "150", "--wind-unit", "ms"), "--wind"),
+    (("table", "--wind", "10,1e300"), "--wind"),
+    (("eta-error", "--distance", "0", "--speed", "15"), "distance > 0 nm"),
+    (("current", "--lat", "30", "--wind", "10", "--depth", "0,20000"), "--depth"),
+])
+def test_implausible_numbers_are_usage_errors(runner, args, name):
+    assert_one_error(run(runner, *args), 2, name)
 
 
 def test_stdin_twice_is_a_usage_error(runner):

@@ -163,8 +163,7 @@ def test_depth_profile_south_turns_left(runner):
         (("--wave-height", "2"), "empirical-eq16", 0.3522),
         # nothing: the calibration, 0.1297 m/s = 0.2521166 kn at 20 m/s
         ((), "paper-calibration", 0.2521),
-        # a period alone is not enough for eq. 15: still the calibration
-        (("--wave-period", "8"), "paper-calibration", 0.2521),
+        # (a period alone is a usage error: test_bad_input.test_wave_period_without_height...)
     ],
 )
 def test_wave_source_precedence(runner, args, source, wave_kn):
@@ -290,16 +289,17 @@ def test_output_file(runner, tmp_path):
         (("--lat", "91.5", "--wind", "20"),
          "Error: Invalid value for '--lat': '91.5' is out of range [-90, 90]"),
         (("--lat", "30", "--wind", "-3"),
-         "Error: Invalid value for '--wind': '-3' is out of range: expected a wind speed ≥ 0"),
+         ("Error: Invalid value for '--wind': '-3' is out of range: expected a wind speed from 0 "
+          "to 100 m/s (194 kn)")),
         (("--lat", "abc", "--wind", "20"),
          ("Error: Invalid value for '--lat': 'abc' is not a position: expected a latitude like "
           "36.5, -33.9, 36N or 36°30.0'N")),
         (("--lat", "30", "--wind", "20", "--depth", "0,-5"),
-         ("Error: Invalid value for '--depth': '-5' is out of range: expected depths ≥ 0 m, "
-          "comma-separated")),
+         ("Error: Invalid value for '--depth': '-5' is out of range: expected depths from 0 to "
+          "11000 m, comma-separated")),
         (("--lat", "30", "--wind", "20", "--wave-height", "-1"),
          ("Error: Invalid value for '--wave-height': '-1' is out of range: expected a wave "
-          "height ≥ 0 m")),
+          "height from 0 to 30 m")),
         (("--lat=-36N", "--wind", "20"),
          ("Error: Invalid value for '--lat': '-36N' has a minus sign and the letter 'N': use one "
           "or the other")),

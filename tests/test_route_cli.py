@@ -284,11 +284,15 @@ def test_timed_schedule_needs_depart(runner):
     assert r.stderr.startswith("Error:") and "--depart" in r.stderr
 
 
-def test_schedule_and_wind_conflict(runner):
-    r = run(runner, "route", DATA / "along-30n.csv", "--speed", 10, "--wind", 10,
-            "--schedule", DATA / "along-30n-schedule-leg.csv")
-    assert r.exit_code == 2
-    assert r.stderr.startswith("Error:")
+def test_command_line_fills_what_the_schedule_leaves_out(runner, tmp_path):
+    """Precedence, cell by cell: the schedule row over --wind/--wind-from. A schedule with only
+    a wind direction on leg 2 takes the speed from --wind there, and leg 1 all from the options."""
+    sched = tmp_path / "s.csv"
+    sched.write_text("leg,wind_speed_ms,wind_from_deg\n1,,\n2,,180\n")
+    out = route_json(runner, DATA / "along-30n.csv", "--speed", 10, "--wind", 12, "--wind-from", 90,
+                     "--schedule", sched)
+    legs = {s["leg"]: (s["wind_speed_ms"], s["wind_from_deg"]) for s in out["segments"]}
+    assert legs == {1: (12.0, 90.0), 2: (12.0, 180.0)}
 
 
 # --- degrees and minutes ------------------------------------------------------------------

@@ -10,10 +10,11 @@ from contextlib import contextmanager
 
 import click
 
+from windcur import constants as K
 from windcur.errors import ExitStatus, ValueProblem, WindcurError
 from windcur.positions import parse_latitude
 
-MS_PER_KN = 1852.0 / 3600.0
+MS_PER_KN = K.MS_PER_KN
 
 
 # --- option types ------------------------------------------------------------------------
@@ -92,13 +93,54 @@ class LatitudeList(Latitude):
         return [Latitude.convert(self, s, param, ctx) for s in items]
 
 
-WIND = Number(0, None, what="a wind speed ≥ 0", metavar="U10")
+WIND_MAX_KN = K.MAX_WIND_MS / MS_PER_KN
+WIND = Number(0, WIND_MAX_KN, what=f"a wind speed from 0 to {K.MAX_WIND_MS:g} m/s ({WIND_MAX_KN:.0f} kn)",
+              metavar="U10")
 DIRECTION = Number(0, 360, what="a direction in degrees true, 0-360", metavar="DEG")
-HEIGHT = Number(0, None, what="a wave height ≥ 0 m", metavar="M")
-PERIOD = Number(0, None, lo_open=True, what="a wave period > 0 s", metavar="S")
-SPEED = Number(0, None, lo_open=True, what="a speed > 0 kn", metavar="KN")
-DRIFT = Number(0, None, what="a drift ≥ 0 kn", metavar="KN")
+HEIGHT = Number(0, K.MAX_WAVE_HEIGHT_M, what=f"a wave height from 0 to {K.MAX_WAVE_HEIGHT_M:g} m",
+                metavar="M")
+PERIOD = Number(0, K.MAX_WAVE_PERIOD_S, lo_open=True,
+                what=f"a wave period > 0 and up to {K.MAX_WAVE_PERIOD_S:g} s", metavar="S")
+SPEED = Number(0, K.MAX_SHIP_SPEED_KN, lo_open=True,
+               what=f"a speed > 0 and up to {K.MAX_SHIP_SPEED_KN:g} kn", metavar="KN")
+DRIFT = Number(0, K.MAX_CURRENT_KN, what=f"a drift from 0 to {K.MAX_CURRENT_KN:g} kn", metavar="KN")
 DEFLECTION = Number(0, 180, what="a deflection angle in degrees, 0-180", metavar="DEG")
+DISTANCE = Number(0, 1e6, lo_open=True, what="a distance > 0 nm", metavar="NM")
+
+
+WAVE_CURRENT = Number(0, K.MAX_CURRENT_KN, what=f"a wave current from 0 to {K.MAX_CURRENT_KN:g} kn",
+                      metavar="KN")
+DEPTHS = NumberList(0, K.MAX_DEPTH_M, what=f"depths from 0 to {K.MAX_DEPTH_M:g} m, comma-separated",
+                    metavar="M[,M...]")
+LENGTH = Number(0, 1e6, lo_open=True, what="a length > 0 nm", metavar="NM")
+
+
+def check_waves(height, period):
+    """Usage errors for wave options that cannot be used together as given."""
+    if period is not None and height is None:
+        raise click.UsageError("--wave-period needs --wave-height: eq. 15 takes both (the height "
+                               "alone gives eq. 16)")
+    if height is not None and period is not None:
+        from windcur.physics import deep_water_wavelength
+
+        steepness = height / float(deep_water_wavelength(period))
+        if steepness > K.MAX_WAVE_STEEPNESS:
+            raise click.UsageError(
+                f"--wave-height {height:g} with --wave-period {period:g} is a wave of steepness "
+                f"H/λ = {steepness:.2f}, steeper than the 1/7 at which waves break: expected a "
+                "longer period or a lower wave")
+
+
+def wind_ms(value, unit, option="--wind"):
+    """U10 in m/s from a value in ``unit`` (ms or kn), checked against the plausibility limit."""
+    if value is None:
+        return None
+    u = value * MS_PER_KN if unit == "kn" else value
+    if u > K.MAX_WIND_MS:
+        raise click.BadParameter(f"'{value:g}' is out of range: expected a wind speed from 0 to "
+                                 f"{K.MAX_WIND_MS:g} m/s ({WIND_MAX_KN:.0f} kn)",
+                                 param_hint=f"'{option}'")
+    return u
 
 WIND_UNIT = click.option("--wind-unit", type=click.Choice(["ms", "kn"]), default="ms",
                          show_default=True, help="Unit of --wind: m/s (as in the paper) or knots.")
@@ -233,9 +275,9 @@ def main():
 @click.option("--wind-from", type=DIRECTION, help="Direction the wind blows FROM, degrees true; gives the set.")
 @click.option("--wave-height", type=HEIGHT, help="Wave height h, m: with --wave-period eq. 15, alone eq. 16.")
 @click.option("--wave-period", type=PERIOD, help="Wave period T, s (deep-water wavelength gT²/2π).")
-@click.option("--wave-current", type=DRIFT,
+@click.option("--wave-current", type=WAVE_CURRENT,
               help="Wave current given directly, kn (takes precedence over height and period).")
-@click.option("--depth", type=NumberList(0, None, what="depths ≥ 0 m, comma-separated", metavar="M[,M...]"),
+@click.option("--depth", type=DEPTHS,
               help="Depths of an object in the water column, m, e.g. 0,5,10,20,50: prints the "
                    "profile (Ekman by eq. 3, wave by exp(-4π|Z|/λ) when λ is known).")
 @click.option("--deflection", type=DEFLECTION,
@@ -250,7 +292,8 @@ def current(lat, wind, wind_unit, wind_from, wave_height, wave_period, wave_curr
     from windcur.model import wind_current
     from windcur.report import current_record, write_current
 
-    u10 = wind * MS_PER_KN if wind_unit == "kn" else wind
+    u10 = wind_ms(wind, wind_unit)
+    check_waves(wave_height, wave_period)
     vw = None if wave_current is None else wave_current * MS_PER_KN
     kw = {"wave_height_m": wave_height, "wave_period_s": wave_period, "wave_current_ms": vw,
               "deflection_deg": deflection}
@@ -267,7 +310,8 @@ def current(lat, wind, wind_unit, wind_from, wave_height, wave_period, wave_curr
 # --- windcur table -----------------------------------------------------------------------
 
 
-WIND_LIST = NumberList(0, None, what="wind speeds ≥ 0, comma-separated", metavar="U10[,...]")
+WIND_LIST = NumberList(0, WIND_MAX_KN, what="wind speeds ≥ 0, comma-separated", metavar="U10[,...]")
+WIND_LIST_HELP = "Wind speeds U10 at 10 m, comma-separated (m/s; kn with --wind-unit kn)."
 
 
 def grid_options(lat_help):
@@ -278,7 +322,7 @@ def grid_options(lat_help):
             click.option("--lat", "lats", type=LatitudeList(min_abs=10.0), default="25,30,35",
                          show_default=True, help=lat_help),
             click.option("--wind", "winds", type=WIND_LIST, default="10,15,20,25", show_default=True,
-                         help="Wind speeds U10, comma-separated."),
+                         help=WIND_LIST_HELP),
             WIND_UNIT,
             click.option("--deflection", type=DEFLECTION,
                          help="Deflection γ, degrees (default: Fig. 1 by latitude)."),
@@ -295,7 +339,7 @@ def _grid_current(lats, winds, wind_unit, deflection):
 
     from windcur.model import wind_current
 
-    u = np.asarray(winds) * (MS_PER_KN if wind_unit == "kn" else 1.0)
+    u = np.asarray([wind_ms(w, wind_unit) for w in winds])
     return u, wind_current(np.asarray(lats)[:, None], u[None, :], deflection_deg=deflection)
 
 
@@ -324,7 +368,7 @@ def table(lats, winds, wind_unit, deflection, form, output):
 
 
 @cli.command("eta-error")
-@click.option("--distance", type=SPEED, required=True, help="Passage length, nautical miles (the paper: 3174).")
+@click.option("--distance", type=DISTANCE, required=True, help="Passage length, nautical miles (the paper: 3174).")
 @click.option("--speed", type=SPEED, required=True, help="Speed through the water, kn (the paper: 15).")
 @grid_options("Latitudes of the passage; the summed current is averaged over them.")
 @output_options(("table", "json", "csv", "tsv"))
@@ -401,7 +445,7 @@ def _expand(paths):
               default=8.0, show_default=True,
               help="Draught, m: the eq. 15 wave current is averaged over it; the Ekman part is taken at "
                    "the surface and the paper-table calibration is for 8 m (flagged otherwise).")
-@click.option("--max-leg", type=SPEED, default=60.0, show_default=True,
+@click.option("--max-leg", type=LENGTH, default=60.0, show_default=True,
               help="Split legs longer than this (nm) into equal segments along the geodesic.")
 @click.option("--wind", type=WIND, help="Wind speed U10 for the whole route (m/s; see --wind-unit).")
 @WIND_UNIT
@@ -414,8 +458,9 @@ def _expand(paths):
 @click.option("--deflection", type=DEFLECTION, help="Deflection γ, degrees (default: Fig. 1 by latitude).")
 @click.option("--schedule", type=click.Path(dir_okay=False), help="Wind/wave schedule CSV: rows from a "
               "'time' (ISO 8601) or a 'leg' (1-based), each until the next.")
-@click.option("--sweep-wind", type=WIND_LIST,
-              help="ETA error for each of these constant wind speeds (with --wind-from), as Table 3.")
+@click.option("--sweep-wind", type=WIND_LIST, metavar="U10[,...]",
+              help="ETA error for each of these constant wind speeds (m/s; kn with --wind-unit kn), "
+                   "with --wind-from, as Table 3.")
 @click.option("--input-format", type=click.Choice(("csv", "gpx", "geojson")),
               help="Format of the routes when it cannot be told from the extension (stdin).")
 @click.option("--summary-only", is_flag=True, help="Print only the summary across routes.")
@@ -432,8 +477,9 @@ def route(routes, speed, depart, draught, max_leg, wind, wind_unit, wind_from, w
 
     Example: windcur route sample_routes/gibraltar-anegada.csv --speed 15 --wind 15 --wind-from 60
     """
-    if schedule and (wind is not None or sweep_wind):
-        raise click.UsageError("--schedule cannot be combined with --wind or --sweep-wind")
+    if schedule and sweep_wind:
+        raise click.UsageError("--schedule cannot be combined with --sweep-wind (a sweep is a "
+                               "constant wind)")
     if sweep_wind and wind is not None:
         raise click.UsageError("--sweep-wind replaces --wind: give one of them")
     if sweep_wind and wind_from is None:
@@ -448,8 +494,8 @@ def route(routes, speed, depart, draught, max_leg, wind, wind_unit, wind_from, w
     from windcur.passage import Conditions, Ship
     from windcur.route_run import NothingSucceeded, run_routes
 
-    k = MS_PER_KN if wind_unit == "kn" else 1.0
-    cond = Conditions(wind_speed_ms=None if wind is None else wind * k, wind_from_deg=wind_from,
+    check_waves(wave_height, wave_period)
+    cond = Conditions(wind_speed_ms=wind_ms(wind, wind_unit), wind_from_deg=wind_from,
                       wave_height_m=wave_height, wave_period_s=wave_period,
                       current_set_deg=current_set, current_drift_kn=current_drift,
                       deflection_deg=deflection)
@@ -461,7 +507,7 @@ def route(routes, speed, depart, draught, max_leg, wind, wind_unit, wind_from, w
         sched = read_schedule(schedule)
         _warn(sched.warnings, quiet)
     inputs = list(_expand(routes))
-    sweep = None if not sweep_wind else [w * k for w in sweep_wind]
+    sweep = None if not sweep_wind else [wind_ms(w, wind_unit, "--sweep-wind") for w in sweep_wind]
     try:
         with sink(output) as stream:
             status = run_routes(inputs, stream, form, speed=speed, draught=draught, depart=depart,

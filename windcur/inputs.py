@@ -11,6 +11,7 @@ import os
 import stat
 import sys
 
+from windcur import constants as K
 from windcur.errors import InputError
 
 STDIN_LABEL = "<stdin>"
@@ -18,15 +19,19 @@ MAX_BYTES = 1 << 31  # 2 GiB: a route file larger than this is certainly not a r
 
 # Condition columns: name -> (lo, hi, lo_open, expected text). Used per waypoint in a route CSV
 # (for the leg that starts there) and per row in a schedule.
+_WIND_MAX_KN = K.MAX_WIND_MS * 3600.0 / K.METRES_PER_NM
 CONDITION_FIELDS = {
-    "wind_speed_ms": (0.0, None, False, "a wind speed ≥ 0 m/s"),
-    "wind_speed_kn": (0.0, None, False, "a wind speed ≥ 0 kn"),
+    "wind_speed_ms": (0.0, K.MAX_WIND_MS, False, f"a wind speed from 0 to {K.MAX_WIND_MS:g} m/s"),
+    "wind_speed_kn": (0.0, _WIND_MAX_KN, False, f"a wind speed from 0 to {_WIND_MAX_KN:.0f} kn"),
     "wind_from_deg": (0.0, 360.0, False, "a direction in degrees true, 0-360"),
-    "wave_height_m": (0.0, None, False, "a wave height ≥ 0 m"),
-    "wave_period_s": (0.0, None, True, "a wave period > 0 s"),
-    "wave_current_kn": (0.0, None, False, "a wave current ≥ 0 kn"),
+    "wave_height_m": (0.0, K.MAX_WAVE_HEIGHT_M, False,
+                      f"a wave height from 0 to {K.MAX_WAVE_HEIGHT_M:g} m"),
+    "wave_period_s": (0.0, K.MAX_WAVE_PERIOD_S, True,
+                      f"a wave period > 0 and up to {K.MAX_WAVE_PERIOD_S:g} s"),
+    "wave_current_kn": (0.0, K.MAX_CURRENT_KN, False,
+                        f"a wave current from 0 to {K.MAX_CURRENT_KN:g} kn"),
     "current_set_deg": (0.0, 360.0, False, "a direction in degrees true, 0-360"),
-    "current_drift_kn": (0.0, None, False, "a drift ≥ 0 kn"),
+    "current_drift_kn": (0.0, K.MAX_CURRENT_KN, False, f"a drift from 0 to {K.MAX_CURRENT_KN:g} kn"),
 }
 
 
