@@ -197,11 +197,17 @@ def test_flag_calibration_extrapolated(runner):
     assert "wave-calibration-extrapolated" not in inside["flags"]
 
 
-def test_flag_wave_surface_figure(runner):
+def test_flag_wave_not_depth_resolved(runner):
     rec = current_json(runner, "--lat", "30", "--wind", "20", "--depth", "0,10",
                        "--wave-height", "2")
     assert rec["wave_current_source"] == "empirical-eq16"
-    assert "wave-surface-figure" in rec["flags"]
+    assert "wave-not-depth-resolved" in rec["flags"]
+    # the calibration is one figure for all depths too (the paper's 8 m hull): flagged
+    cal = current_json(runner, "--lat", "30", "--wind", "20", "--depth", "0,10")
+    assert cal["wave_current_source"] == "paper-calibration"
+    assert "wave-not-depth-resolved" in cal["flags"]
+    # without --depth there is no profile and nothing to flag
+    assert "wave-not-depth-resolved" not in current_json(runner, "--lat", "30", "--wind", "20")["flags"]
     # eq. 16 is not attenuated: the same wave current at 0 and 10 m
     w = [row["wave_current_kn"] for row in rec["profile"]]
     assert w[0] == w[1]
@@ -211,7 +217,7 @@ def test_no_surface_flag_with_wavelength(runner):
     rec = current_json(runner, "--lat", "30", "--wind", "20", "--depth", "0,10",
                        "--wave-height", "2", "--wave-period", "8")
     assert rec["wave_current_source"] == "stokes-eq15"
-    assert "wave-surface-figure" not in rec["flags"]
+    assert "wave-not-depth-resolved" not in rec["flags"]
     # eq. 15 attenuates: exp(-4 pi 10 / 99.889717) = 0.2842148, 0.0960308 kn -> 0.0272934 kn
     w = [row["wave_current_kn"] for row in rec["profile"]]
     assert w[1] == pytest.approx(0.0273, abs=KN_TOL)
@@ -249,7 +255,7 @@ def test_csv_profile_and_empty_set(runner):
     rows = list(csv.DictReader(io.StringIO(result.stdout)))
     assert [float(r["depth_m"]) for r in rows] == [0.0, 5.0, 10.0]
     assert all(r["set_deg"] == "" and r["wind_from_deg"] == "" for r in rows)
-    assert rows[-1]["flags"] == "wave-calibration"  # the calibration is the 8 m hull figure
+    assert rows[-1]["flags"] == "wave-calibration;wave-not-depth-resolved"
 
 
 def test_table_format(runner):

@@ -359,6 +359,8 @@ def table(lats, winds, wind_unit, deflection, form, output):
     u, r = _grid_current(lats, winds, wind_unit, deflection)
     mask = int(np.bitwise_or.reduce(r.flags.ravel()))
     rec = table_record(lats, u, r.speed_kn, r.angle_deg, mask)
+    if wind_unit == "kn":
+        rec["wind_speeds_kn"] = winds
     form = resolve_format(form, output, ("table", "json", "csv", "tsv"))
     with sink(output) as stream:
         write_table(rec, stream, form)
@@ -391,6 +393,8 @@ def eta_error(distance, speed, lats, winds, wind_unit, deflection, form, output)
            "time_corrected_h": nums(distance / (speed + c), 3), "eta_error_h": nums(err, 3),
            "note": "Current averaged over the latitudes and taken as fully following the ship, as in "
                    "the paper's Table 3; on a real route only the along-track part helps: see windcur route."}
+    if wind_unit == "kn":
+        rec["wind_speeds_kn"] = winds
     form = resolve_format(form, output, ("table", "json", "csv", "tsv"))
     with sink(output) as stream:
         write_sweep(rec, stream, form)
@@ -420,12 +424,12 @@ def _expand(paths):
     Yields (path, error text or None)."""
     import os
 
-    from windcur.routes import ROUTE_EXTENSIONS
+    from windcur.routes import DIRECTORY_EXTENSIONS
 
     for p in paths:
         if p != "-" and os.path.isdir(p):
             files = sorted(f for f in os.listdir(p)
-                           if os.path.splitext(f)[1].lower() in ROUTE_EXTENSIONS
+                           if os.path.splitext(f)[1].lower() in DIRECTORY_EXTENSIONS
                            and os.path.isfile(os.path.join(p, f)))
             if not files:
                 yield p, (f"{p}: is a directory with no route files: expected *.csv, *.gpx, "
@@ -514,7 +518,8 @@ def route(routes, speed, depart, draught, max_leg, wind, wind_unit, wind_from, w
                                 conditions=cond, schedule=sched, max_leg=max_leg, sweep=sweep,
                                 input_format=input_format, summary_only=summary_only,
                                 warn=lambda ws: _warn(ws, quiet), error=_error,
-                                progress=_progress_wanted(len(inputs)), ship_cls=Ship)
+                                progress=_progress_wanted(len(inputs)), ship_cls=Ship,
+                                side_stream=sys.stderr if sys.stderr.isatty() and not quiet else None)
     except NothingSucceeded as e:
         return int(e.status)
     return status

@@ -36,7 +36,7 @@ class InputError(WindcurError):
         super().__init__(str(self))
 
     def __str__(self):
-        where = str(self.source)
+        where = _printable(str(self.source))
         if self.line is not None:
             where += f":{self.line}"
         parts = [where]
@@ -62,6 +62,13 @@ class ValueProblem(ValueError):
     def __init__(self, value, expected):
         self.value, self.expected = value, expected
         super().__init__(f"{_show(value)} {expected}")
+
+
+def _printable(text: str) -> str:
+    """A file name for a one-line message: control characters (a newline in a name) escaped."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def _show(value) -> str:

@@ -27,10 +27,11 @@ FLAGS = (
                          "the figure for its ship of 8 m draught, not depth-resolved")),
     ("wave-calibration-extrapolated", "wind outside the 10-25 m/s of the wave calibration"),
     ("wave-calibration-draught", "wave calibration is for the paper's 8 m draught, not this one"),
-    ("wave-surface-figure", "wave current is a surface figure, not attenuated with depth"),
+    ("wave-not-depth-resolved", "wave current not resolved with depth: eq. 16, a given value and "
+                                "the calibration are one figure; only eq. 15 decays as exp(-4π|Z|/λ)"),
     ("latitude-clamped", "|latitude| < 10 deg: computed at the 10 deg limit of eqs. 13-14"),
 )
-GAMMA_HELD, GAMMA_USER, WAVE_CAL, WAVE_CAL_EXTRAP, WAVE_CAL_DRAUGHT, WAVE_SURFACE, LAT_CLAMPED = (
+GAMMA_HELD, GAMMA_USER, WAVE_CAL, WAVE_CAL_EXTRAP, WAVE_CAL_DRAUGHT, WAVE_FLAT, LAT_CLAMPED = (
     1 << i for i in range(len(FLAGS))
 )
 
@@ -107,7 +108,7 @@ def wind_current(
     depth_m : numeric
         Depth of an object in the water column [m]. The Ekman part turns and weakens by eq. 3,
         the eq. 15 wave part by exp(-4 pi Z / lambda); other wave sources are surface figures
-        (flagged ``wave-surface-figure`` when depth > 0). Ignored when ``draught_m`` is given.
+        (flagged ``wave-not-depth-resolved`` when depth > 0). Ignored when ``draught_m`` is given.
     draught_m : numeric or None
         Draught of a ship [m]. The Ekman part stays at the surface (as the paper's tables have
         it); the eq. 15 wave part is averaged over the draught; eq. 16 is a surface figure; the
@@ -176,10 +177,12 @@ def wind_current(
     if ship:
         off_draught = np.asarray(draught_m, dtype=float) != K.CALIBRATION_DRAUGHT_M
         flags = flags | np.where(is_cal & off_draught, WAVE_CAL_DRAUGHT, 0)
-        surface_only = (source == WAVE_GIVEN) | (source == WAVE_EMPIRICAL)
+        # on a hull: eq. 16 and a given value are surface figures; the calibration is the 8 m
+        # hull's figure by construction
+        flat = (source == WAVE_GIVEN) | (source == WAVE_EMPIRICAL)
     else:
-        surface_only = ((source == WAVE_GIVEN) | (source == WAVE_EMPIRICAL)) & (depth > 0)
-    flags = flags | np.where(surface_only, WAVE_SURFACE, 0)
+        flat = (source != WAVE_STOKES) & (depth > 0)
+    flags = flags | np.where(flat, WAVE_FLAT, 0)
 
     speed = P.summed_speed(vw, v_ek, ekman_angle)  # eqn 17
     angle = P.summed_angle(vw, v_ek, ekman_angle)  # eqn 18 (corrected)

@@ -19,6 +19,7 @@ from windcur import constants as K
 from windcur import geodesy
 from windcur.errors import InfeasibleLeg, InputError, UsageProblem
 from windcur.model import LAT_CLAMPED, WAVE_CAL_EXTRAP, wind_current
+from windcur.physics import deep_water_wavelength
 from windcur.navigation import current_triangle, dr_offset
 
 FIELDS = ("wind_speed_ms", "wind_from_deg", "wave_height_m", "wave_period_s", "wave_current_kn",
@@ -62,16 +63,17 @@ def _wrap360(a):
     return np.where(a >= 360.0, 0.0, a)
 
 
-def _legs_text(legs):
-    """'leg 3' / 'legs 3, 5-7' from 0-based leg indices."""
-    legs = sorted({int(x) + 1 for x in legs})
-    parts, i = [], 0
-    while i < len(legs):
-        j = i
-        while j + 1 < len(legs) and legs[j + 1] == legs[j] + 1:
-            j += 1
-        parts.append(str(legs[i]) if i == j else f"{legs[i]}-{legs[j]}")
-        i = j + 1
+def _legs_text(legs, most=12):
+    """'leg 3' / 'legs 3, 5-7' from 0-based leg indices; past ``most`` runs, '... (N legs)'."""
+    legs = np.unique(np.asarray(legs, dtype=np.int64)) + 1
+    if len(legs) == 0:
+        return "no legs"
+    cut = np.flatnonzero(np.diff(legs) != 1) + 1
+    firsts = np.concatenate(([legs[0]], legs[cut]))
+    lasts = np.concatenate((legs[cut - 1], [legs[-1]]))
+    parts = [str(a) if a == b else f"{a}-{b}" for a, b in zip(firsts[:most].tolist(), lasts[:most].tolist())]
+    if len(firsts) > most:
+        parts.append(f"... ({len(legs)} legs in all)")
     return ("leg " if len(legs) == 1 else "legs ") + ", ".join(parts)
 
 
@@ -152,9 +154,9 @@ def plan(route, ship: Ship, conditions: Conditions, schedule=None, max_leg_nm=60
     if schedule is not None:
         rows = _schedule_rows(schedule, route, segs, ship, conditions, dist / vs)
     cond = _layer(segs.leg, conditions, route, schedule, rows)
-    _require_wind(cond, route, segs, schedule)
+    _require_wind(cond, route, segs, schedule, conditions)
+    warnings = _check_waves(cond, route, segs)
     res = _evaluate(segs.mid_lat_deg, segs.course_deg, cond, ship, conditions.deflection_deg)
-    warnings = []
 
     tri = res["tri"]
     if not tri.feasible.all():
@@ -349,9 +351,40 @@ def _timed_rows(schedule, route, segs, ship, conditions, t0):
     return rows
 
 
-def _require_wind(cond, route, segs, schedule):
-    for f, what in (("wind_speed_ms", "wind speed"), ("wind_from_deg", "wind direction")):
+def _check_waves(cond, route, segs):
+    """Refuse breaking waves (H / lambda > 1/7: eq. 15 does not hold); warn of a period given
+    without a height (not used: eq. 15 needs both). Returns the warnings."""
+    shape = segs.leg.shape
+    h = np.broadcast_to(cond["wave_height_m"], shape)
+    t = np.broadcast_to(cond["wave_period_s"], shape)
+    both = ~np.isnan(h) & ~np.isnan(t)
+    if both.any():
+        with np.errstate(invalid="ignore", divide="ignore"):
+            steep = np.where(both, h / np.where(both, deep_water_wavelength(t), 1.0), 0.0)
+        bad = steep > K.MAX_WAVE_STEEPNESS
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise InputError(route.source, message=(
+                f"{_legs_text(segs.leg[bad])}: a wave of {h[i]:g} m with a period of {t[i]:g} s "
+                f"is steeper (H/λ = {steep[i]:.2f}) than the 1/7 at which waves break: expected a "
+                "longer period or a lower wave"))
+    alone = np.isnan(h) & ~np.isnan(t)
+    if alone.any():
+        return [f"{route.source}: {_legs_text(segs.leg[alone])}: a wave period without a wave "
+                "height is not used (eq. 15 needs both)"]
+    return []
+
+
+def _require_wind(cond, route, segs, schedule, conditions):
+    """Every segment needs a wind speed and direction: none anywhere is a usage error (exit 2),
+    a gap in a schedule or in the route's columns a data error naming the legs."""
+    for f, what, option in (("wind_speed_ms", "wind speed", "--wind"),
+                            ("wind_from_deg", "wind direction", "--wind-from")):
         missing = np.broadcast_to(np.isnan(cond[f]), segs.leg.shape)
+        if missing.all() and schedule is None and f not in route.conditions \
+                and not (f == "wind_speed_ms" and "wind_speed_kn" in route.conditions):
+            raise UsageProblem(f"{route.source}: no {what}: give {option} (or a --schedule, or "
+                               f"{f} in the route)")
         if missing.any():
             i = int(np.argmax(missing))
             leg = int(segs.leg[i])
@@ -366,11 +399,15 @@ def _require_wind(cond, route, segs, schedule):
 
 
 def _infeasible(route, segs, res, ship, i):
+    """The error for segment i, whose track the ship cannot hold: with the figures."""
     tri = res["tri"]
     leg = int(segs.leg[i])
     where = (f"{route.source}: leg {leg + 1} segment {int(segs.segment[i])} "
              f"({route.names[leg]} → {route.names[leg + 1]}, course {segs.course_deg[i]:.0f}°)")
     cross = abs(float(tri.cross_kn[i]))
+    if not np.isfinite(cross):  # not reachable with the inputs' limits; never print a NaN
+        return InfeasibleLeg(f"{where}: the current could not be computed from the conditions "
+                             "there: expected plausible wind and wave values")
     if cross >= ship.speed_kn:
         text = (f"the cross-track current {cross:.2f} kn reaches the ship's speed {ship.speed_kn:.2f} kn: "
                 "the track cannot be held")
@@ -384,9 +421,16 @@ def _infeasible(route, segs, res, ship, i):
 
 
 def sweep(route, ship, conditions, winds_ms, max_leg_nm=60.0):
-    """The summary of the route for each wind speed of ``winds_ms`` (constant wind, as Table 3)."""
-    out = []
-    for u in winds_ms:
-        p = plan(route, ship, replace(conditions, wind_speed_ms=float(u)), None, max_leg_nm)
-        out.append(p)
+    """The passage for each wind speed of ``winds_ms``, a constant wind as in Table 3.
+
+    Wind columns the route may carry are set aside (said in the first passage's warnings): the
+    sweep is the constant wind it claims to be."""
+    own = [f for f in ("wind_speed_ms", "wind_speed_kn", "wind_from_deg") if f in route.conditions]
+    if own:
+        route = replace(route, conditions={k: v for k, v in route.conditions.items() if k not in own})
+    out = [plan(route, ship, replace(conditions, wind_speed_ms=float(u)), None, max_leg_nm)
+           for u in winds_ms]
+    if own and out:
+        out[0].warnings.insert(0, f"{route.source}: the route's {', '.join(own)} columns are not used "
+                                  "by --sweep-wind (a constant wind)")
     return out

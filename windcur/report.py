@@ -485,6 +485,13 @@ def _print_flags(con, notes):
         con.print(f"[dim]flag {code}: {note}[/dim]")
 
 
+def _wind_labels(rec):
+    """Column heads for the wind speeds, in the unit they were given in."""
+    if rec.get("wind_speeds_kn"):
+        return [f"U10 {w:g} kn" for w in rec["wind_speeds_kn"]]
+    return [f"U10 {w:g} m/s" for w in rec["wind_speeds_ms"]]
+
+
 # --- `windcur table` ---------------------------------------------------------------------
 
 
@@ -526,8 +533,8 @@ def write_table(rec, stream, form):
     ):
         t = Table(title=title, title_justify="left")
         t.add_column("latitude °", justify="right")
-        for w in winds:
-            t.add_column(f"U10 {w:g} m/s", justify="right")
+        for label in _wind_labels(rec):
+            t.add_column(label, justify="right")
         for i, la in enumerate(lats):
             t.add_row(f"{la:g}", *[fmt(v, digits) for v in rec[key][i]])
         con.print(t)
@@ -759,7 +766,7 @@ def write_passage_table(p, stream):
 
 _SHORT = {"gamma-held": "γ", "gamma-user": "γu", "wave-calibration": "cal",
           "wave-calibration-extrapolated": "cal+", "wave-calibration-draught": "cal-d",
-          "wave-surface-figure": "wsurf", "latitude-clamped": "lat10"}
+          "wave-not-depth-resolved": "wflat", "latitude-clamped": "lat10"}
 
 
 def _short(code):
@@ -837,16 +844,18 @@ def write_sweep(rec, stream, form):
         stream.write(dumps({"type": "sweep", **rec}) + "\n")
         return
     winds = rec["wind_speeds_ms"]
-    per_wind = [k for k in ("mean_current_kn", "time_corrected_h", "eta_error_h") if k in rec]
+    per_wind = [k for k in ("mean_current_kn", "time_corrected_h", "eta_error_h", "eta_corrected")
+                if k in rec]
     if form in ("csv", "tsv"):
-        fixed = [k for k in ("route", "distance_nm", "speed_kn", "wind_from_deg", "time_planned_h") if k in rec]
+        fixed = [k for k in ("route", "distance_nm", "speed_kn", "wind_from_deg", "time_planned_h",
+                             "depart", "eta_planned") if k in rec]
         cols = []
         for k in fixed:
             v = rec[k]
             cols.append(Column(k, [v if isinstance(v, str) else _cell(v)] * len(winds), "str"))
         cols.append(Column("wind_speed_ms", [_cell(w) for w in winds], "str"))
         for k in per_wind:
-            cols.append(Column(k, [_cell(v) for v in rec[k]], "str"))
+            cols.append(Column(k, [v if isinstance(v, str) else _cell(v) for v in rec[k]], "str"))
         write_delimited(cols, stream, sep="," if form == "csv" else "\t")
         return
     from rich.table import Table
@@ -856,15 +865,18 @@ def write_sweep(rec, stream, form):
     t = Table(title=f"{head}: ETA error of an unaccounted current, {rec['distance_nm']:.0f} nm at "
                     f"{rec['speed_kn']:g} kn", title_justify="left")
     t.add_column("")
-    for w in winds:
-        t.add_column(f"U10 {w:g} m/s", justify="right")
+    for label in _wind_labels(rec):
+        t.add_column(label, justify="right")
     labels = {"mean_current_kn": ("mean current along track, kn", 3),
               "time_corrected_h": ("passage time, h", 1),
-              "eta_error_h": ("ETA error, h", 2)}
+              "eta_error_h": ("ETA error, h", 2),
+              "eta_corrected": ("ETA corrected, UTC", None)}
     for k in per_wind:
         label, d = labels[k]
-        t.add_row(label, *[fmt(v, d) for v in rec[k]])
+        t.add_row(label, *[v if d is None else fmt(v, d) for v in rec[k]])
     con.print(t)
+    if rec.get("eta_planned"):
+        con.print(f"departure {rec['depart']}, ETA planned {rec['eta_planned']} (no current)")
     note = rec.get("note")
     if note:
         con.print(f"[dim]{note}[/dim]")

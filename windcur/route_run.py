@@ -18,7 +18,12 @@ class NothingSucceeded(Exception):
 
 
 def run_routes(inputs, stream, form, *, speed, draught, depart, conditions, schedule, max_leg,
-               sweep, input_format, summary_only, warn, error, progress, ship_cls):
+               sweep, input_format, summary_only, warn, error, progress, ship_cls,
+               side_stream=None):
+    """Read, plan and print every input; return the exit status.
+
+    ``side_stream``, when given (stderr on a terminal), gets the summary across routes after a
+    batch printed as CSV, TSV or NDJSON, where it cannot go into the data stream."""
     from windcur import report
     from windcur.passage import plan
     from windcur.passage import sweep as sweep_plan
@@ -53,6 +58,10 @@ def run_routes(inputs, stream, form, *, speed, draught, depart, conditions, sche
             "time_corrected_h": [report.num(p.summary["time_corrected_h"], 3) for p in passages],
             "eta_error_h": [report.num(p.summary["eta_error_h"], 3) for p in passages],
         }
+        if depart is not None:
+            rec["depart"] = passages[0].summary["depart"]
+            rec["eta_planned"] = passages[0].summary["eta_planned"]
+            rec["eta_corrected"] = [p.summary["eta_corrected"] for p in passages]
         if form == "json":
             records.append(rec)
         elif form in ("csv", "tsv"):
@@ -97,8 +106,7 @@ def run_routes(inputs, stream, form, *, speed, draught, depart, conditions, sche
                     ship = ship_cls(speed_kn=v, draught_m=draught, depart=depart)
                     if sweep:
                         passages = sweep_plan(r, ship, conditions, sweep, max_leg)
-                        for p in passages[:1]:
-                            warn(p.warnings)
+                        warn(passages[0].warnings)
                         emit_sweep(r, passages)
                         results.append((r.name, passages[0], None))
                         continue
@@ -127,15 +135,23 @@ def run_routes(inputs, stream, form, *, speed, draught, depart, conditions, sche
             report.write_json({"routes": records}, stream)
         else:
             report.write_json({"routes": records, "summary": report.batch_rows(results)}, stream)
-    elif form == "table" and batch and not sweep:
-        report.write_batch_summary(report.batch_rows(results), stream, "table")
+    elif batch and not sweep:
+        if form == "table":
+            report.write_batch_summary(report.batch_rows(results), stream, "table")
+        elif side_stream is not None:
+            report.write_batch_summary(report.batch_rows(results), side_stream, "table")
     return int(status)
 
 
 def _short(e, label):
+    """The error text without its file name, for the summary's status column ('line 3: ...')."""
     text = str(e)
     prefix = f"{label}:"
-    return text[len(prefix):].lstrip(" :") if text.startswith(prefix) else text
+    if not text.startswith(prefix):
+        return text
+    rest = text[len(prefix):].lstrip(" ")
+    head, sep, tail = rest.partition(":")
+    return f"line {head}:{tail}" if sep and head.isdigit() else rest
 
 
 class _Progress:

@@ -30,6 +30,7 @@ from windcur.inputs import (
 from windcur.positions import parse_angle
 
 ROUTE_EXTENSIONS = {".csv": "csv", ".txt": "csv", ".gpx": "gpx", ".geojson": "geojson", ".json": "geojson"}
+DIRECTORY_EXTENSIONS = (".csv", ".gpx", ".geojson", ".json")  #: read from a directory (not .txt)
 
 _LAT_NAMES = ("lat", "latitude", "lat_deg")
 _LON_NAMES = ("lon", "long", "lng", "longitude", "lon_deg")
@@ -287,8 +288,8 @@ def _finish(route: Route) -> Route:
         if dup.any():
             keep = ~dup
             for i in np.flatnonzero(dup)[:20]:
-                name = route.names[i] or f"waypoint {i + 1}"
-                route.warnings.append(f"{_where(route, i)}: waypoint {name!r} repeats the one before "
+                name = repr(route.names[i]) if route.names[i] else str(i + 1)
+                route.warnings.append(f"{_where(route, i)}: waypoint {name} repeats the one before "
                                       "it (within 1 m): skipped")
             if dup.sum() > 20:
                 route.warnings.append(f"{route.source}: {int(dup.sum()) - 20} more duplicate waypoints skipped")
@@ -472,7 +473,7 @@ def read_geojson(text: str, label: str, name: str) -> list[Route]:
         gt = g.get("type") if isinstance(g, dict) else None
         if gt != "LineString":
             raise InputError(label, "geometry", "type", _json_value(gt), "is not a route: expected a LineString")
-        return [_linestring(g, label, "geometry", _prop_name(doc) and f"{name}" or name)]
+        return [_linestring(g, label, "geometry", name)]
     if kind == "LineString":
         return [_linestring(doc, label, "", name)]
     raise InputError(label, None, "type", _json_value(kind),
