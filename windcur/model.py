@@ -27,8 +27,8 @@ FLAGS = (
                          "the figure for its ship of 8 m draught, not depth-resolved")),
     ("wave-calibration-extrapolated", "wind outside the 10-25 m/s of the wave calibration"),
     ("wave-calibration-draught", "wave calibration is for the paper's 8 m draught, not this one"),
-    ("wave-not-depth-resolved", "wave current not resolved with depth: eq. 16, a given value and "
-                                "the calibration are one figure; only eq. 15 decays as exp(-4π|Z|/λ)"),
+    ("wave-not-depth-resolved", ("wave current not resolved with depth: eq. 16, a given value and "
+                                "the calibration are one figure; only eq. 15 decays as exp(-4π|Z|/λ)")),
     ("latitude-clamped", "|latitude| < 10 deg: computed at the 10 deg limit of eqs. 13-14"),
 )
 GAMMA_HELD, GAMMA_USER, WAVE_CAL, WAVE_CAL_EXTRAP, WAVE_CAL_DRAUGHT, WAVE_FLAT, LAT_CLAMPED = (

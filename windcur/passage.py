@@ -19,8 +19,8 @@ from windcur import constants as K
 from windcur import geodesy
 from windcur.errors import InfeasibleLeg, InputError, UsageProblem
 from windcur.model import LAT_CLAMPED, WAVE_CAL_EXTRAP, wind_current
-from windcur.physics import deep_water_wavelength
 from windcur.navigation import current_triangle, dr_offset
+from windcur.physics import deep_water_wavelength
 
 FIELDS = ("wind_speed_ms", "wind_from_deg", "wave_height_m", "wave_period_s", "wave_current_kn",
           "current_set_deg", "current_drift_kn")
@@ -370,8 +370,8 @@ def _check_waves(cond, route, segs):
                 "longer period or a lower wave"))
     alone = np.isnan(h) & ~np.isnan(t)
     if alone.any():
-        return [f"{route.source}: {_legs_text(segs.leg[alone])}: a wave period without a wave "
-                "height is not used (eq. 15 needs both)"]
+        return [(f"{route.source}: {_legs_text(segs.leg[alone])}: a wave period without a wave "
+                "height is not used (eq. 15 needs both)")]
     return []
 
 
