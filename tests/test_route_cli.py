@@ -569,3 +569,49 @@ def test_sample_dir_copy_with_schedule_subdir_is_not_a_route(runner, tmp_path):
     shutil.copy(DATA / "along-30n-schedule-leg.csv", d / "schedules" / "s.csv")
     out = route_json(runner, d, "--speed", 10, "--wind", 10, "--wind-from", 0)
     assert "segments" in out and len(out["segments"]) == 2
+
+
+# --- regressions from the review of the first version ------------------------------------
+
+
+def test_sweep_sets_the_route_wind_columns_aside_and_gives_etas(runner, tmp_path):
+    """A route's own wind columns overrode --sweep-wind on their legs (the sweep was not the
+    constant wind it claimed), and --depart was ignored by the sweep."""
+    route = tmp_path / "c.csv"
+    route.write_text("name,lat,lon,wind_speed_ms,wind_from_deg\nA,36,-10,12,60\nB,34,-20,,\n"
+                     "C,32,-30,8,90\n")
+    plain = tmp_path / "p.csv"
+    plain.write_text("name,lat,lon\nA,36,-10\nB,34,-20\nC,32,-30\n")
+    args = ("--speed", 15, "--sweep-wind", "10,20", "--wind-from", 0, "--depart", T0, "--format", "json")
+    r = run(runner, "route", route, *args)
+    assert r.exit_code == 0, r.output
+    assert "not used by --sweep-wind" in r.stderr
+    got = json.loads(r.stdout)
+    want = json.loads(run(runner, "route", plain, *args).stdout)
+    assert got["eta_error_h"] == want["eta_error_h"]
+    assert len(got["eta_corrected"]) == 2 and got["eta_planned"].startswith("2027-03-0")
+
+
+def test_directory_takes_no_txt_files(runner, tmp_path):
+    """A notes.txt beside the routes was read as a route and failed the batch."""
+    shutil.copy(SAMPLES / "solent-cherbourg.csv", tmp_path / "a.csv")
+    (tmp_path / "notes.txt").write_text("notes\n")
+    r = run(runner, "route", tmp_path, "--speed", 6, "--wind", 10, "--wind-from", 0, "--summary-only")
+    assert r.exit_code == 0, r.output
+    assert "notes" not in r.stdout
+
+
+def test_breaking_waves_in_a_schedule_are_a_data_error(runner, tmp_path):
+    """Eq. 15 does not hold past H/lambda = 1/7: a 30 m wave of 2 s (lambda 6.2 m) is refused."""
+    sched = tmp_path / "s.csv"
+    sched.write_text("leg,wind_speed_ms,wind_from_deg,wave_height_m,wave_period_s\n1,10,0,30,2\n")
+    r = run(runner, "route", DATA / "along-30n.csv", "--speed", 10, "--schedule", sched)
+    assert r.exit_code == 1
+    assert r.stderr.count("\n") == 1 and "steeper" in r.stderr and "legs 1-2" in r.stderr
+
+
+def test_no_wind_anywhere_is_a_usage_error(runner):
+    r = run(runner, "route", DATA / "along-30n.csv", "--speed", 10)
+    assert r.exit_code == 2
+    assert r.stderr == ("Error: " + str(DATA / "along-30n.csv") + ": no wind speed: give --wind "
+                        "(or a --schedule, or wind_speed_ms in the route)\n")
