@@ -12,6 +12,7 @@ from functools import lru_cache
 import numpy as np
 
 from windcur.constants import METRES_PER_NM
+from windcur.physics import wrap360
 
 
 @lru_cache(maxsize=1)
@@ -46,17 +47,12 @@ def _halves(fn, *arrays):
     return tuple(np.concatenate((np.asarray(a), np.asarray(b))) for a, b in zip(*parts))
 
 
-def _wrap360(a):
-    a = np.mod(a, 360.0)
-    return np.where(a >= 360.0, 0.0, a)
-
-
 def legs(lat_deg, lon_deg):
     """Initial azimuth [deg true] and length [nm] of each leg between consecutive waypoints."""
     lat = np.asarray(lat_deg, dtype=float)
     lon = np.asarray(lon_deg, dtype=float)
     az12, _, dist_m = _inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
-    return _wrap360(az12), dist_m / METRES_PER_NM
+    return wrap360(az12), dist_m / METRES_PER_NM
 
 
 @dataclass(frozen=True)
@@ -81,8 +77,8 @@ def split(lat_deg, lon_deg, max_leg_nm):
     """
     lat = np.asarray(lat_deg, dtype=float)
     lon = np.asarray(lon_deg, dtype=float)
-    az12, _, dist_m = _inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
-    dist_nm = dist_m / METRES_PER_NM
+    az12, dist_nm = legs(lat, lon)
+    dist_m = dist_nm * METRES_PER_NM
     count = np.maximum(1, np.ceil(dist_nm / max_leg_nm - 1e-9)).astype(np.int32)
     if (count == 1).all():  # no leg to split: no index arrays to gather through
         leg = np.arange(len(dist_m), dtype=np.int32)
@@ -97,7 +93,7 @@ def split(lat_deg, lon_deg, max_leg_nm):
         mid_lon, mid_lat, back_az = _fwd(lon[:-1][leg], lat[:-1][leg], az12[leg],
                                          (k + 0.5) * seg_m)
         segment, seg_count = k + 1, count[leg]
-    course = _wrap360(np.asarray(back_az) + 180.0)
+    course = wrap360(np.asarray(back_az) + 180.0)
     return Segments(
         leg=leg,
         segment=segment,

@@ -18,10 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-def _wrap360(deg):
-    d = np.mod(deg, 360.0)
-    return np.where(d >= 360.0, 0.0, d)
+from windcur.physics import wrap360
 
 
 def along_cross(course_deg, set_deg, drift_kn):
@@ -81,7 +78,7 @@ def current_triangle(course_deg, speed_kn, set_deg, drift_kn):
     feasible = reachable & (sog > 0)
     sog = np.where(feasible, sog, np.nan)
     beta = np.where(feasible, beta, np.nan)
-    cts = _wrap360(np.asarray(course_deg, dtype=float) - beta)
+    cts = wrap360(np.asarray(course_deg, dtype=float) - beta)
     return Triangle(cts, sog, beta, along, cross, feasible)
 
 

@@ -20,7 +20,7 @@ from windcur import geodesy
 from windcur.errors import InfeasibleLeg, InputError, UsageProblem
 from windcur.model import LAT_CLAMPED, WAVE_CAL_EXTRAP, wind_current
 from windcur.navigation import current_triangle, dr_offset
-from windcur.physics import deep_water_wavelength
+from windcur.physics import deep_water_wavelength, wrap360
 
 FIELDS = ("wind_speed_ms", "wind_from_deg", "wave_height_m", "wave_period_s", "wave_current_kn",
           "current_set_deg", "current_drift_kn")
@@ -56,11 +56,6 @@ class Passage:
     seg: dict  #: column name -> per-segment array
     summary: dict
     warnings: list = field(default_factory=list)
-
-
-def _wrap360(a):
-    a = np.mod(a, 360.0)
-    return np.where(a >= 360.0, 0.0, a)
 
 
 def _legs_text(legs, most=12):
@@ -122,7 +117,7 @@ def _evaluate(lat, course, cond, ship, deflection):
         east = wind_drift * np.sin(np.radians(wind_set)) + bg_drift * np.sin(np.radians(bg_set))
         north = wind_drift * np.cos(np.radians(wind_set)) + bg_drift * np.cos(np.radians(bg_set))
         total_drift = np.hypot(east, north)
-        total_set = np.where(total_drift > 0, _wrap360(np.degrees(np.arctan2(east, north))), wind_set)
+        total_set = np.where(total_drift > 0, wrap360(np.degrees(np.arctan2(east, north))), wind_set)
     tri = current_triangle(course, ship.speed_kn, total_set, total_drift)
     return {
         "wc": wc,

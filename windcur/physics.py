@@ -352,6 +352,12 @@ def hemisphere_side(lat_deg):
     return np.where(np.asarray(lat_deg, dtype=float) < 0, -1.0, 1.0)
 
 
+def wrap360(deg):
+    """An angle folded into [0, 360) degrees (a tiny negative would round up to 360 in mod)."""
+    d = np.mod(deg, 360.0)
+    return np.where(d >= 360.0, 0.0, d)
+
+
 def set_from_wind(wind_from_deg, theta_signed_deg):
     """Set of the current (where the water goes) from the wind direction (where it comes from).
 
@@ -362,5 +368,4 @@ def set_from_wind(wind_from_deg, theta_signed_deg):
     numeric
         Set [deg true], in [0, 360).
     """
-    s = np.mod(np.asarray(wind_from_deg, dtype=float) + 180.0 + theta_signed_deg, 360.0)
-    return np.where(s >= 360.0, 0.0, s)  # mod of a tiny negative can round up to 360
+    return wrap360(np.asarray(wind_from_deg, dtype=float) + 180.0 + theta_signed_deg)

@@ -13,6 +13,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from windcur.constants import MS_PER_KN as KN
+
 CHUNK_ROWS = 16384  #: rows formatted at a time (about 4 MB of text)
 
 
@@ -320,12 +322,12 @@ def atomic_output(path):
 # --- rich --------------------------------------------------------------------------------
 
 
-def console(stream, width=None):
+def console(stream):
     """A rich Console on ``stream`` (colour only on a terminal)."""
     from rich.console import Console
 
     isatty = hasattr(stream, "isatty") and stream.isatty()
-    return Console(file=stream, width=width or (None if isatty else 132), soft_wrap=False,
+    return Console(file=stream, width=None if isatty else 132, soft_wrap=False,
                    force_terminal=None if isatty else False, highlight=False)
 
 
@@ -336,17 +338,16 @@ def esc(text):
     return escape(str(text))
 
 
-def fmt(x, digits, unit=""):
+def fmt(x, digits):
     """Text of a number for a table cell ('—' for missing)."""
     v = num(x, digits)
     if v is None:
         return "—"
-    return f"{v:.{digits}f}{unit}"
+    return f"{v:.{digits}f}"
 
 
 # --- `windcur current` -------------------------------------------------------------------
 
-KN = 1852.0 / 3600.0
 
 
 def current_record(query, surface, profile=None, wind_from_deg=None):
@@ -835,8 +836,9 @@ def write_batch_summary(rows, stream, form):
 # --- ETA error sweeps (Table 3) ----------------------------------------------------------
 
 
-def write_sweep(rec, stream, form):
-    """ETA error by wind speed: ``rec`` has wind_speeds_ms, eta_error_h, time_corrected_h..."""
+def write_sweep(rec, stream, form, header=True):
+    """ETA error by wind speed: ``rec`` has wind_speeds_ms, eta_error_h, time_corrected_h...
+    ``header`` is for CSV/TSV: False when the rows continue a stream that already has one."""
     if form == "json":
         write_json(rec, stream)
         return
@@ -856,7 +858,7 @@ def write_sweep(rec, stream, form):
         cols.append(Column("wind_speed_ms", [_cell(w) for w in winds], "str"))
         for k in per_wind:
             cols.append(Column(k, [v if isinstance(v, str) else _cell(v) for v in rec[k]], "str"))
-        write_delimited(cols, stream, sep="," if form == "csv" else "\t")
+        write_delimited(cols, stream, sep="," if form == "csv" else "\t", header=header)
         return
     from rich.table import Table
 

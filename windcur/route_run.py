@@ -66,12 +66,7 @@ def run_routes(inputs, stream, form, *, speed, draught, depart, conditions, sche
             records.append(rec)
         elif form in ("csv", "tsv"):
             nonlocal header_done
-            import io
-
-            buf = io.StringIO()
-            report.write_sweep(rec, buf, form)
-            text = buf.getvalue()
-            stream.write(text if not header_done else text.split("\n", 1)[1])
+            report.write_sweep(rec, stream, form, header=not header_done)
             header_done = True
         else:
             report.write_sweep(rec, stream, form)

@@ -13,10 +13,9 @@ from datetime import datetime, timezone
 
 import numpy as np
 
+from windcur import constants as K
 from windcur.errors import InputError
 from windcur.inputs import CONDITION_FIELDS, condition, csv_header, decode, number, read_bytes
-
-KN = 1852.0 / 3600.0
 
 
 @dataclass
@@ -111,5 +110,5 @@ def read_schedule(path) -> Schedule:
         raise InputError(label, hline, message="has a header but no rows: expected at least one")
     fields = {h: np.asarray(v, dtype=float) for h, v in values.items()}
     if "wind_speed_kn" in fields:
-        fields["wind_speed_ms"] = fields.pop("wind_speed_kn") * KN
+        fields["wind_speed_ms"] = fields.pop("wind_speed_kn") * K.MS_PER_KN
     return Schedule(label, kind, np.asarray(keys, dtype=float), lines, fields, warnings)
