@@ -33,7 +33,7 @@ def write_grib(path, messages, *, edition=2, append=False):
     ``grid``: :func:`grid_keys` output; ``values``: (nj, ni) array in scanning order (NaN =
     masked, written with a bitmap); ``date`` (YYYYMMDD), ``time`` (HHMM), ``step`` [h];
     optional ``centre``, ``bits`` (bitsPerValue, default 24), ``member`` (perturbation number,
-    GRIB 2 template 1).
+    GRIB 2 template 1), ``packing`` (eccodes' packingType; default the sample's grid_simple).
     """
     import eccodes as ec
 
@@ -68,6 +68,8 @@ def write_grib(path, messages, *, edition=2, append=False):
                 ec.codes_set(h, "stepUnits", 1)
                 ec.codes_set(h, "step", m.get("step", 0))
                 ec.codes_set(h, "bitsPerValue", m.get("bits", 24))
+                if "packing" in m:
+                    ec.codes_set(h, "packingType", m["packing"])
                 values = np.asarray(m["values"], dtype=np.float64)
                 if np.isnan(values).any():
                     ec.codes_set(h, "bitmapPresent", 1)

@@ -54,6 +54,7 @@ from windcur.forecast import (
     to_seconds,
 )
 from windcur.forecast import DatasetView as _DatasetView
+from windcur.io import simple_packing
 
 EXTRA = "windcur[forecast]"
 _MISSING = 1.0e35  #: missingValue set before decoding: masked points come back as this
@@ -232,6 +233,7 @@ class _RoleData:
     points: int = 0
     messages: int = 0
     dropped: bool = False
+    edition: int = 2
 
 
 class _Grib:
@@ -252,6 +254,7 @@ class _Grib:
         self._grids = {}
         self._grid_types = {}
         self._secs = {}  #: (date, time) -> POSIX seconds
+        self._fd = None  #: the file being read (for :meth:`_simple_rows`)
 
     # ------------------------------------------------------------ scanning
 
@@ -291,6 +294,9 @@ class _Grib:
         try:
             with _quiet(ec), open(path, "rb") as f:
                 number = 1
+                # the file read from again, for the rows a field needs (not with multi-field
+                # support: eccodes then gives each field its own message)
+                self._fd = None if multi else f.fileno()
                 try:
                     while True:
                         number = info["messages"] + 1
@@ -312,6 +318,7 @@ class _Grib:
                     raise InputError(path, message=(
                         f"cannot be decoded: GRIB message {number}: {e}")) from None
                 finally:
+                    self._fd = None
                     ec.codes_grib_multi_support_reset_file(f)
         except OSError as e:
             raise InputError(path, message=f"cannot be read: {e.strerror or e}") from None
@@ -468,7 +475,7 @@ class _Grib:
         side = "before" if start is not None and t < start else \
             "after" if end is not None and t > end else None
         if side is None:
-            rd.data[(member, t)] = self._decode(h, rd)
+            rd.data[(member, t)] = self._decode(h, rd, self._fd)
             self.taken[key] = path
             return False
         slot = (role, member, side)
@@ -537,23 +544,75 @@ class _Grib:
             prov["given_as"] = "speed and direction"
         nj, ni, jcons = geometry[1], geometry[0], geometry[8]
         return _RoleData(role, name, path, order, label, prov, geometry, grid, full,
-                         np.asarray(rows), np.asarray(cols), (nj, ni, jcons))
+                         np.asarray(rows), np.asarray(cols), (nj, ni, jcons), edition=edition)
 
-    def _decode(self, h, rd):
+    def _decode(self, h, rd, fd=None):
+        """The field of one message, cropped to ``rd``'s rows and columns [float32, NaN where
+        masked]. A simple-packed field is unpacked here for the rows needed
+        (:mod:`windcur.io.simple_packing`); any other is decoded whole by eccodes. ``fd``: the
+        open file of the message (read without multi-field support), else its bytes are asked
+        of eccodes."""
+        nj, ni, jcons = rd.shape
+        rows = _as_slice(rd.rows)
+        band = self._simple_rows(h, rd, fd)
+        if band is not None:
+            r0, block = band
+            if isinstance(rows, slice):
+                part = block[rows.start - r0:rows.stop - r0]
+            else:
+                part = block[rd.rows - r0]
+            return part[:, rd.cols].astype(np.float32)
         ec = self.ec
         ec.codes_set(h, "missingValue", _MISSING)
-        values = ec.codes_get_values(h)
-        nj, ni, jcons = rd.shape
+        try:
+            values = ec.codes_get_values(h, np.float32)
+        except ec.FunctionNotImplementedError:  # eccodes decodes some packings to float64 only
+            values = ec.codes_get_values(h).astype(np.float32)
         if values.size != nj * ni:
             raise InputError(rd.file, field=rd.provenance["shortName"], message=(
                 f"{rd.label} has {values.size} values for a {ni} x {nj} grid: expected one per "
                 "grid point"))
         grid2d = values.reshape(ni, nj).T if jcons else values.reshape(nj, ni)
-        rows = _as_slice(rd.rows)
-        part = grid2d[rows][:, rd.cols]
-        out = part.astype(np.float32)
-        out[part == _MISSING] = np.nan
+        out = grid2d[rows][:, rd.cols]
+        out[out == np.float32(_MISSING)] = np.nan
         return out
+
+    def _simple_rows(self, h, rd, fd):
+        """(first file row, the file rows ``rd`` needs [float64, nrows x Ni]) of a message in
+        simple packing with no bitmap and rows stored one after another; None for any other
+        (left to eccodes)."""
+        ec = self.ec
+        gl = ec.codes_get_long
+        nj, ni, jcons = rd.shape
+        if jcons or not len(rd.rows) or not len(rd.cols):
+            return None
+        if rd.edition == 2:
+            if gl(h, "dataRepresentationTemplateNumber") != 0:
+                return None
+        elif gl(h, "dataFlag") >> 4 != 0:  # spherical, complex, integer or extended packing
+            return None
+        bits = gl(h, "bitsPerValue")
+        if gl(h, "bitmapPresent") or bits > simple_packing.MAX_BITS \
+                or gl(h, "numberOfValues") != nj * ni:
+            return None
+        data_at = gl(h, "offsetBeforeData")
+        if data_at + simple_packing.byte_span(0, nj * ni, bits)[1] > gl(h, "totalLength"):
+            return None  # the data section is shorter than the grid: eccodes says why
+        r0, r1 = int(rd.rows.min()), int(rd.rows.max())
+        first, count = r0 * ni, (r1 - r0 + 1) * ni
+        start, size = simple_packing.byte_span(first, count, bits)
+        if fd is not None:
+            at = int(ec.codes_get_double(h, "offset"))
+            if os.pread(fd, 4, at) != b"GRIB":
+                return None
+            buf = os.pread(fd, size, at + data_at + start)
+        else:
+            buf = ec.codes_get_message(h)[data_at + start:data_at + start + size]
+        if len(buf) != size:
+            return None
+        values = simple_packing.unpack(buf, first, count, bits, ec.codes_get_double(
+            h, "referenceValue"), gl(h, "binaryScaleFactor"), gl(h, "decimalScaleFactor"))
+        return r0, values.reshape(r1 - r0 + 1, ni)
 
     def _drop_worse(self, slot_key, rank):
         """A better parameter for a slot was found: forget what worse ones gave."""
