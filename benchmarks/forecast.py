@@ -1,9 +1,11 @@
 """Forecast reading and sampling: a global 0.5° GRIB2 forecast and a 3000-nm passage.
 
-Run by hand:  python benchmarks/forecast.py [--keep DIR] [--repeat N]
+Run by hand:  python benchmarks/forecast.py [--keep DIR] [--repeat N] [--packing TYPE]
 
 It writes, with eccodes, a global 0.5° GRIB2 file (720 x 361 points; 10u, 10v, swh, mwp, mwd;
-every 3 h over 10 days: 405 messages, 16-bit simple packing, about 210 MB) and a 3000-nm route
+every 3 h over 10 days: 405 messages, 16 bits a value in simple packing, about 210 MB; or in
+another packing: ``--packing grid_complex_spatial_differencing`` as NCEP packs GFS,
+``--packing grid_ccsds`` as ECMWF packs its open data) and a 3000-nm route
 (Strait of Gibraltar to the Caribbean, 15 kn: about 200 h), then times, in one run:
 
   (a) decoding alone the messages the passage needs, with a bare eccodes loop: every message
@@ -36,7 +38,7 @@ STEPS_H = np.arange(0, 241, 3)
 PARAMS = (165, 166, 140229, 140232, 140230)  # 10u, 10v, swh, mwp, mwd
 
 
-def make_grib(path):
+def make_grib(path, packing="grid_simple"):
     """The global 0.5° forecast: smooth fields that change with place and time."""
     import eccodes as ec
 
@@ -49,7 +51,7 @@ def make_grib(path):
                        ("longitudeOfLastGridPointInDegrees", 359.5),
                        ("iDirectionIncrementInDegrees", 0.5), ("jDirectionIncrementInDegrees", 0.5),
                        ("dataDate", 20270301), ("dataTime", 0), ("stepUnits", 1),
-                       ("bitsPerValue", 16)):
+                       ("bitsPerValue", 16), ("packingType", packing)):
         ec.codes_set(base, key, value)
     coslat = np.cos(np.radians(lat))
     with open(path, "wb") as f:
@@ -166,16 +168,19 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--keep", help="directory for the generated files (default: a temporary one)")
     ap.add_argument("--repeat", type=int, default=3, help="best of N for each timing")
+    ap.add_argument("--packing", default="grid_simple",
+                    help="eccodes packingType of the file (default grid_simple)")
     args = ap.parse_args()
     sys.path.insert(0, ROOT)
     work = args.keep or tempfile.mkdtemp(prefix="windcur-forecast-bench-")
     os.makedirs(work, exist_ok=True)
-    grib = os.path.join(work, "global-0p5.grib2")
+    grib = os.path.join(work, "global-0p5.grib2" if args.packing == "grid_simple" else
+                        f"global-0p5-{args.packing}.grib2")
     route = os.path.join(work, "passage.csv")
     out = os.path.join(work, "out.csv")
     if not os.path.exists(grib):
         t = time.perf_counter()
-        make_grib(grib)
+        make_grib(grib, args.packing)
         print(f"wrote {grib}: {os.path.getsize(grib) / 1e6:.0f} MB in "
               f"{time.perf_counter() - t:.1f} s")
     lats, lons = make_route(route)

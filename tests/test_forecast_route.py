@@ -57,6 +57,16 @@ def rows(text):
     return list(csv.DictReader(io.StringIO(text)))
 
 
+@pytest.fixture(params=["at once", "block by block"])
+def both_walks(request, monkeypatch):
+    """The forecast walk both ways: every segment under every state in one evaluation (short
+    passages), or block by block (long ones; windcur.passage.WALK_TABLE_MAX)."""
+    if request.param == "block by block":
+        monkeypatch.setattr("windcur.passage.WALK_TABLE_MAX", 0)
+    return request.param
+
+
+@pytest.mark.usefixtures("both_walks")
 def test_uniform_field_reproduces_the_constant_wind_run(tmp_path):
     """u = -9, v = -12 m/s: 15 m/s from atan2(9, 12) = 36.87°, exact in GRIB and float32."""
     path = tmp_path / "uniform.grib2"
@@ -76,6 +86,7 @@ def test_uniform_field_reproduces_the_constant_wind_run(tmp_path):
     assert set(ra[0]) - set(rb[0]) == {"wind_source", "forecast_time", "wave_from_deg"}
 
 
+@pytest.mark.usefixtures("both_walks")
 def test_the_time_a_segment_is_sampled_hand_worked(tmp_path):
     """Due north along 40°W at 10 kn, no wind, a forecast current setting north with a drift
     growing in time, c(t) = 1 + 0.25 t [kn, t in h], hourly steps: SOG = 10 + c.
@@ -131,6 +142,7 @@ def test_the_time_a_segment_is_sampled_hand_worked(tmp_path):
     assert [s.wind_source_name(i) for i in range(2)] == ["command-line", "command-line"]
 
 
+@pytest.mark.usefixtures("both_walks")
 def test_layering_route_columns_then_schedule_then_forecast(tmp_path):
     path = tmp_path / "uniform.grib2"
     write_grib(path, uniform(ATLANTIC, range(0, 301, 6), u=-9.0, v=-12.0))
@@ -152,6 +164,7 @@ def test_layering_route_columns_then_schedule_then_forecast(tmp_path):
     assert by_leg[2] == by_leg[3] == by_leg[6] == {("forecast", "15.00")}
 
 
+@pytest.mark.usefixtures("both_walks")
 def test_after_the_last_step_falls_to_the_command_line_with_a_warning(tmp_path):
     path = tmp_path / "short.grib2"
     write_grib(path, uniform(ATLANTIC, range(0, 121, 6), u=-9.0, v=-12.0))  # 5 days
@@ -182,6 +195,7 @@ def test_nothing_to_fall_to_is_one_error_naming_the_leg_and_the_coverage(tmp_pat
     assert r.stderr.count("\n") == 1  # that line and nothing else
 
 
+@pytest.mark.usefixtures("both_walks")
 def test_outside_the_area_and_masked_cells(tmp_path):
     north = grid_keys(45.0, 280.0, 30.0, 359.0, 80, 16)  # only north of 30N
     path = tmp_path / "north.grib2"
@@ -264,6 +278,7 @@ def test_the_wave_current_runs_along_the_waves(tmp_path):
     assert float(b.set_deg[0]) == pytest.approx(math.degrees(math.atan2(*want)) % 360, abs=1e-4)
 
 
+@pytest.mark.usefixtures("both_walks")
 def test_a_passage_longer_than_the_window_read_is_read_again(tmp_path):
     """A 3 kn head current: 600 nm at 10 kn take 86 h, not the 66 h first read."""
     path = tmp_path / "head.grib2"
@@ -436,6 +451,7 @@ def test_readme_forecast_block_is_what_the_command_prints(monkeypatch):
         k += 1
 
 
+@pytest.mark.usefixtures("both_walks")
 def test_a_timed_schedule_over_the_forecast(tmp_path):
     """A timed schedule row from 2027-03-05T00:00Z on overrides the forecast from then on; the
     row before it gives nothing, so the forecast is used until then."""

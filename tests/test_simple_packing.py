@@ -1,6 +1,8 @@
 """Simple-packed GRIB fields unpacked by windcur (:mod:`windcur.io.simple_packing`, for the rows
 a route needs) against eccodes' own decoding of the same messages (``codes_get_values``)."""
 
+import os
+
 import numpy as np
 import pytest
 from forecast_files import grid_keys, write_grib
@@ -89,8 +91,9 @@ def wind(grid, values, **extra):
 @pytest.mark.parametrize("edition,j_positive", [(2, False), (2, True), (1, False)])
 def test_read_forecast_takes_the_rows_of_the_box_without_eccodes_decoding(
         tmp_path, monkeypatch, edition, j_positive):
-    """With codes_get_values disabled, a simple-packed file still reads, to the numbers of the
-    same file read with it; a complex-packed copy (eccodes decodes it) gives them too."""
+    """A simple-packed file read with codes_get_values disabled gives the numbers of the same
+    file decoded by eccodes (reading at an offset disabled); a complex-packed copy (eccodes
+    decodes it) gives them too."""
     import eccodes as ec
 
     lat1, lat2 = (-10.0, 70.0) if j_positive else (70.0, -10.0)
@@ -103,26 +106,32 @@ def test_read_forecast_takes_the_rows_of_the_box_without_eccodes_decoding(
     write_grib(path, wind(grid, values, bits=13), edition=edition)
     box = (-12.5, 20.2, 15.0, 41.7)
     pts = (np.array([21.0, 30.3, 41.6]), np.array([-12.0, 0.4, 14.9]))
-    with_eccodes = read_forecast(path, bbox=box).sample(*pts, T0)
+
+    def no_pread(*a):
+        raise OSError(29, "Illegal seek")
 
     def refuse(*a, **k):
         raise AssertionError("decoded whole by eccodes")
 
-    with monkeypatch.context() as m:
+    with monkeypatch.context() as m:  # a file that cannot be read at an offset: eccodes decodes
+        m.setattr(os, "pread", no_pread)
+        by_eccodes = read_forecast(path, bbox=box).sample(*pts, T0)
+    with monkeypatch.context() as m:  # the rows unpacked by windcur, eccodes never decoding
         m.setattr(ec, "codes_get_values", refuse)
-        fc = read_forecast(path, bbox=box)
-        assert fc.sample(*pts, T0).wind_u_ms.tolist() == with_eccodes.wind_u_ms.tolist()
+        by_windcur = read_forecast(path, bbox=box).sample(*pts, T0)
+    assert by_windcur.wind_u_ms.tolist() == by_eccodes.wind_u_ms.tolist()
+    assert by_windcur.wind_v_ms.tolist() == by_eccodes.wind_v_ms.tolist()
     if edition == 2:  # the same field in complex packing: left to eccodes, the same numbers
         other = tmp_path / "complex.grib2"
         write_grib(other, wind(grid, values, bits=13,
                                packing="grid_complex_spatial_differencing"))
         assert bare_packing(other) == "grid_complex_spatial_differencing"
         got = read_forecast(other, bbox=box).sample(*pts, T0)
-        assert got.wind_u_ms == pytest.approx(with_eccodes.wind_u_ms, abs=1e-6)
+        assert got.wind_u_ms == pytest.approx(by_eccodes.wind_u_ms, abs=1e-6)
     # and the numbers are the field's (to its 13-bit packing and the float32 storage)
     ji = ((pts[0] - lat1) / (lat2 - lat1) * 40.0, (pts[1] % 360.0 - 340.0) % 360.0)
     want = [bilinear(values, j, i) for j, i in zip(*ji)]
-    assert with_eccodes.wind_u_ms == pytest.approx(want, abs=2e-3)
+    assert by_eccodes.wind_u_ms == pytest.approx(want, abs=2e-3)
 
 
 def bilinear(values, j, i):

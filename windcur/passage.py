@@ -78,6 +78,10 @@ from windcur.navigation import (
 from windcur.physics import wrap360
 from windcur.walk import walk_forward
 
+#: a forecast walk with at most this many segments x states evaluates every segment under every
+#: state at once (about 1 kB of scratch memory each); a longer one evaluates block by block
+WALK_TABLE_MAX = 2 ** 15
+
 
 @dataclass(frozen=True)
 class Ship:
@@ -1046,36 +1050,66 @@ def _forecast_walk(forecast, route, segs, ship, conditions, schedule, vs, method
 
     points = forecast.sampler(segs.mid_lat_deg, segs.mid_lon_deg)
 
-    def sog_kn(state, sl):
-        fc, _sample, _ = _sampled(points, segs, rep_t[state], route, sl)
-        rows = state_rows[state] if timed else (None if leg_rows is None else leg_rows[sl])
+    def evaluate(states, sl, t, unread_ok=False):
+        """SOGs [kn] of segments ``sl`` (a slice or indices) under ``states`` sampled at ``t``,
+        and which points lie where the forecast was not read."""
+        fc, _sample, _, unread = _sampled(points, segs, t, route, sl, unread_ok=unread_ok)
+        rows = state_rows[states] if timed else (None if leg_rows is None else leg_rows[sl])
         cond = _conditions(segs.leg[sl], conditions, route, schedule, rows, method, fc)
         with np.errstate(invalid="ignore"):
             sog = _evaluate(segs.mid_lat_deg[sl], segs.course_deg[sl], cond, ship,
                             conditions.deflection_deg, vs[sl], method)["tri"].sog_kn
         # no wind yet, or a track that cannot be held: the final pass says so
-        return np.where(np.isfinite(sog) & (sog > 0), sog, vs[sl])
+        return np.where(np.isfinite(sog) & (sog > 0), sog, vs[sl]), unread
+
+    n, n_states = len(segs.leg), len(change) + 1
+    if n * n_states <= WALK_TABLE_MAX:
+        # every segment under every state in one vectorised evaluation (a walk through many
+        # forecast steps would otherwise evaluate a few segments at a time, once a step)
+        every = np.tile(np.arange(n), n_states)
+        state_of = np.repeat(np.arange(n_states), n)
+        table, unread = (a.reshape(n_states, n) for a in evaluate(
+            state_of, every, rep_t[state_of], unread_ok=True))
+
+        def sog_kn(state, sl):
+            if unread[state, sl].any():
+                _not_read(segs, sl, rep_t[state])
+            return table[state, sl]
+    else:
+        def sog_kn(state, sl):
+            return evaluate(state, sl, rep_t[state])[0]
 
     walk = walk_forward(segs.distance_nm, t0, change, sog_kn)
-    fc, sample, steep = _sampled(points, segs, walk.mid_s, route)
+    fc, sample, steep, _ = _sampled(points, segs, walk.mid_s, route)
     rows = state_rows[walk.state] if timed else leg_rows
     return rows, fc, sample, walk.mid_s, steep
 
 
-def _sampled(points, segs, t_mid, route, sl=slice(None)):
-    """The forecast's condition values at the midpoints of segments ``sl`` at times ``t_mid``
-    (``points``: a :class:`~windcur.forecast.PointSampler` of all the midpoints); a sea that
-    would break in eq. 15 (Hs/√2 over λ above 1/7) loses its period (eq. 16 is used), with a
-    warning."""
-    from windcur.forecast import NoData, NotReadError, bbox_of
+def _not_read(segs, sl, t_mid):
+    """Raise the :class:`~windcur.forecast.NotReadError` of segments ``sl`` sampled at
+    ``t_mid``: the places and times to read the forecast again for."""
+    from windcur.forecast import NotReadError, bbox_of
 
-    lat, lon = segs.mid_lat_deg[sl], segs.mid_lon_deg[sl]
+    raise NotReadError(bbox_of(segs.mid_lat_deg[sl], segs.mid_lon_deg[sl]),
+                       (float(np.min(t_mid)), float(np.max(t_mid))))
+
+
+def _sampled(points, segs, t_mid, route, sl=slice(None), unread_ok=False):
+    """The forecast's condition values at the midpoints of segments ``sl`` (a slice or
+    indices) at times ``t_mid`` (``points``: a :class:`~windcur.forecast.PointSampler` of all
+    the midpoints); a sea that would break in eq. 15 (Hs/√2 over λ above 1/7) loses its period
+    (eq. 16 is used), with a warning.
+
+    Returns (values, sample, warnings, where the forecast was not read). A point where it was
+    not read raises :class:`~windcur.forecast.NotReadError` unless ``unread_ok``."""
+    from windcur.forecast import NoData
+
     sample = points.sample(t_mid, sl)
-    unread = np.zeros(len(lat), dtype=bool)
+    unread = np.zeros(len(segs.mid_lat_deg[sl]), dtype=bool)
     for code in sample.no_data.values():
         unread |= code == NoData.NOT_DECODED
-    if unread.any():
-        raise NotReadError(bbox_of(lat, lon), (float(np.min(t_mid)), float(np.max(t_mid))))
+    if unread.any() and not unread_ok:
+        _not_read(segs, sl, t_mid)
     fc = forecast_values(sample)
     warnings = []
     if "wave_period_s" in fc:
@@ -1088,7 +1122,7 @@ def _sampled(points, segs, t_mid, route, sl=slice(None)):
             warnings.append(f"{route.source}: {_legs_text(segs.leg[sl][steep])}: the forecast's "
                             "sea is steeper than the 1/7 at which waves break: eq. 16 used with "
                             "its height")
-    return fc, sample, warnings
+    return fc, sample, warnings, unread
 
 
 _COVER = (("wind", "wind_speed_ms", "wind"), ("wave_height", "wave_height_m", "waves"),

@@ -564,17 +564,15 @@ class _Grib:
             return part[:, rd.cols].astype(np.float32)
         ec = self.ec
         ec.codes_set(h, "missingValue", _MISSING)
-        try:
-            values = ec.codes_get_values(h, np.float32)
-        except ec.FunctionNotImplementedError:  # eccodes decodes some packings to float64 only
-            values = ec.codes_get_values(h).astype(np.float32)
+        values = ec.codes_get_values(h)  # float64: eccodes' float32 decoding is no faster
         if values.size != nj * ni:
             raise InputError(rd.file, field=rd.provenance["shortName"], message=(
                 f"{rd.label} has {values.size} values for a {ni} x {nj} grid: expected one per "
                 "grid point"))
         grid2d = values.reshape(ni, nj).T if jcons else values.reshape(nj, ni)
-        out = grid2d[rows][:, rd.cols]
-        out[out == np.float32(_MISSING)] = np.nan
+        part = grid2d[rows][:, rd.cols]
+        out = part.astype(np.float32)
+        out[part == _MISSING] = np.nan
         return out
 
     def _simple_rows(self, h, rd, fd):
@@ -603,9 +601,12 @@ class _Grib:
         start, size = simple_packing.byte_span(first, count, bits)
         if fd is not None:
             at = int(ec.codes_get_double(h, "offset"))
-            if os.pread(fd, 4, at) != b"GRIB":
+            try:
+                if os.pread(fd, 4, at) != b"GRIB":
+                    return None
+                buf = os.pread(fd, size, at + data_at + start)
+            except OSError:  # not a file that can be read at an offset: eccodes decodes it
                 return None
-            buf = os.pread(fd, size, at + data_at + start)
         else:
             buf = ec.codes_get_message(h)[data_at + start:data_at + start + size]
         if len(buf) != size:
