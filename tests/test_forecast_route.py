@@ -481,3 +481,33 @@ def test_an_ensemble_plans_with_its_control_member(tmp_path):
                      forecast=read_forecast(tmp_path / "ens.grib2"))
     assert float(p.segments.wind_speed_ms[0]) == pytest.approx(15.0)  # member 0: -9, -12
     assert any("an ensemble of 2 members: member 0 used" in w for w in p.warnings)
+
+
+def test_a_forecast_wind_above_50_m_s_is_refused_where_it_is_used(tmp_path):
+    """docs/method.md §7d: winds above 50 m/s are outside the method, from a forecast too; a
+    route whose wind comes from its own columns does not use the forecast's."""
+    path = tmp_path / "storm.grib2"
+    write_grib(path, uniform(ATLANTIC, range(0, 301, 6), u=-30.36, v=-40.48))  # 50.6 m/s
+    r = invoke("route", ROUTE, "--speed", "15", "--depart", DEPART, "--forecast", path)
+    assert r.exit_code == 1
+    (line,) = error_lines(r)
+    head, on, tail = line.partition(" on 2027-03-01T00:")
+    assert on
+    assert head == (f"Error: {path}: field 'wind_speed_ms': leg 1 (Gibraltar Strait → Strait W "
+                    "exit (Spartel-Trafalgar)) at 35.94N 5.98W")  # its midpoint, ~8 nm out
+    assert tail[2:] == ("Z: the forecast's wind speed is 50.6 m/s: expected a wind speed from 0 "
+                        "to 50 m/s (stronger winds are outside the method)")
+    route = tmp_path / "route.csv"
+    with open(ROUTE) as f:
+        lines = f.read().splitlines()
+    route.write_text("\n".join([lines[0] + ",wind_speed_ms,wind_from_deg"]
+                               + [ln + ",12,80" for ln in lines[1:]]) + "\n")
+    r = invoke("route", route, "--speed", "15", "--depart", DEPART, "--forecast", path)
+    assert r.exit_code == 0, r.stderr
+    r = invoke("current", "--forecast", path, "--lat", "30", "--lon", "-30", "--time",
+               "2027-03-03T00:00Z")
+    assert r.exit_code == 1
+    assert error_lines(r) == [
+        (f"Error: {path}: field 'wind_speed_ms': at 30.00N 30.00W on 2027-03-03T00:00Z: the "
+        "forecast's wind speed is 50.6 m/s: expected a wind speed from 0 to 50 m/s (stronger "
+        "winds are outside the method)")]

@@ -151,3 +151,11 @@ def bare_packing(path):
             return ec.codes_get(h, "packingType")
         finally:
             ec.codes_release(h)
+
+
+def test_scale_factors_out_of_range_give_what_eccodes_gives_not_an_exception():
+    buf = np.array([1, 2, 255, 65535], dtype=">u2").tobytes()
+    big = simple_packing.unpack(buf, 0, 4, 16, 1.0, 32767, 0)  # 2^32767: inf
+    assert np.isinf(big).all()
+    tiny = simple_packing.unpack(buf, 0, 4, 16, 1.0, 0, 32767)  # 10^-32767: 0
+    assert tiny.tolist() == [0.0] * 4

@@ -84,6 +84,14 @@ WAVE_CURRENT_KN = Limit("wave_current_kn", 0.0, 20.0, "kn", "a wave current",
                         note="the fastest tidal races run at about 20 kn")
 CURRENT_DRIFT_KN = Limit("current_drift_kn", 0.0, 20.0, "kn", "a drift",
                          note="the fastest tidal races run at about 20 kn")
+#: the limits a forecast's values are held to where they are used: (field, words, unit, limit),
+#: by the upper bounds of what a typed value may be (a forecast's calm or short sea is the
+#: method's business, docs/method.md §7d; a wind above 50 m/s is outside the method, from
+#: whatever source)
+FORECAST_LIMITS = (("wind_speed_ms", "wind speed", "m/s", WIND_SPEED_MS),
+                   ("wave_height_m", "wave height", "m", WAVE_HEIGHT_M),
+                   ("wave_period_s", "wave period", "s", WAVE_PERIOD_S),
+                   ("current_drift_kn", "current", "kn", CURRENT_DRIFT_KN))
 SHIP_SPEED_KN = Limit("speed_kn", 0.1, 100.0, "kn", "a speed",
                       note="below 0.1 kn a passage takes years; above 100 kn is no ship")
 DRAUGHT_M = Limit("draught_m", 0.0, 100.0, "m", "a draught", text="a draught in metres, 0-100")

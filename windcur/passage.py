@@ -43,6 +43,7 @@ from windcur.errors import (
     TooManySegmentsError,
 )
 from windcur.limits import (
+    FORECAST_LIMITS,
     LEEWAY_COEFFICIENT,
     MAX_WAVE_STEEPNESS,
     PASSAGE_H,
@@ -564,6 +565,7 @@ def plan(route, ship: Ship, conditions: Conditions | None = None, *, schedule=No
         cond = method.apply(cond)
     if forecast is not None:
         warnings += _forecast_coverage(sample, sources, route, segs, t_mid, forecast)
+        _check_forecast_values(sources, route, segs, t_mid, forecast)
     _require_wind(cond, route, segs, schedule, conditions)
     _check_waves(cond, route, segs)
     warnings += _sea_state_warnings(sources, route, segs, schedule)
@@ -1171,6 +1173,33 @@ def _forecast_coverage(sample, sources, route, segs, t_mid, forecast):
                 warnings.append(f"{route.source}: {_legs_text(segs.leg[hit])}: "
                                 f"{sample.why(group, c)}: {then}")
     return warnings
+
+
+def _check_forecast_values(sources, route, segs, t_mid, forecast):
+    """An :class:`InputError` for a forecast value used on a segment above what windcur takes
+    from any source (a wind above 50 m/s, a wave higher than 30 m...), naming the file, the
+    first leg, its position and time, and the value."""
+    from windcur.forecast import position_text, time_text
+
+    n = len(segs.leg)
+    k_forecast = SOURCES.index("forecast")
+    for f, what, unit, limit in FORECAST_LIMITS:
+        used = origin(sources, f, (n,)) == k_forecast
+        if not used.any():
+            continue
+        v = np.broadcast_to(dict(sources)["forecast"][f], (n,))
+        with np.errstate(invalid="ignore"):
+            bad = used & ~(v <= limit.hi)
+        if not bad.any():
+            continue
+        i = int(np.argmax(bad))
+        leg = int(segs.leg[i])
+        source = ", ".join(forecast.sources) or "the forecast"
+        raise InputError(source, field=f, leg=leg + 1, message=(
+            f"leg {leg + 1} ({route.names[leg]} → {route.names[leg + 1]}) at "
+            f"{position_text(segs.mid_lat_deg[i], segs.mid_lon_deg[i])} on "
+            f"{time_text(t_mid[i])}: the forecast's {what} is {v[i]:.4g} {unit}: expected "
+            f"{limit.expected}"))
 
 
 def _forecast_wave_flags(sample, cond, wc, n):

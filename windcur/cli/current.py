@@ -139,6 +139,7 @@ def _from_forecast(paths, lat, lon, when, u10, kw):
     from windcur.errors import InputError
     from windcur.forecast import NoData, position_text, time_text
     from windcur.io.forecast import read_forecast
+    from windcur.limits import FORECAST_LIMITS
     from windcur.model import PEAK_PERIOD, TOTAL_SEA
 
     t = when.timestamp()
@@ -184,6 +185,16 @@ def _from_forecast(paths, lat, lon, when, u10, kw):
     if got("current"):
         out["current_set_deg"] = float(s.current_set_deg)
         out["current_drift_kn"] = float(s.current_drift_kn)
+    used = {"wind_speed_ms": out.get("wind_speed_ms") if out["sources"]["wind"] == "forecast"
+            else None, "current_drift_kn": out.get("current_drift_kn"), **{
+                f: out["kw"].get(f) for f in ("wave_height_m", "wave_period_s")
+                if out["sources"].get("waves") == "forecast"}}
+    for f, what, unit, limit in FORECAST_LIMITS:
+        v = used.get(f)
+        if v is not None and not v <= limit.hi:
+            raise InputError(", ".join(fc.sources), field=f, message=(
+                f"at {where}: the forecast's {what} is {v:.4g} {unit}: expected "
+                f"{limit.expected}"))
     return out
 
 

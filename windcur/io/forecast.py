@@ -14,7 +14,9 @@ latitude/longitude grids are read (rows north→south or south→north, longitud
 
 Memory and time: only the messages of parameters used are decoded, and only those whose valid
 time is inside ``times`` (with the step before and the step after as margin); each decoded
-field is cropped to ``bbox`` plus one cell and kept as float32.
+field is cropped to ``bbox`` plus one cell and kept as float32. A field in simple packing is
+unpacked by windcur for the rows of the box alone (:mod:`windcur.io.simple_packing`); eccodes
+decodes every other packing whole.
 
 References
 ----------

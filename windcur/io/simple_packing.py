@@ -43,7 +43,9 @@ def unpack(buf, first, count, bits_per_value, reference, binary_scale, decimal_s
     """
     if not 0 <= bits_per_value <= MAX_BITS:
         raise ValueError(f"{bits_per_value} bits per value: at most {MAX_BITS} unpacked here")
-    d = 10.0 ** (-decimal_scale)
+    with np.errstate(over="ignore", under="ignore"):  # as eccodes: scale factors out of range
+        d = np.power(10.0, -float(decimal_scale))  # give inf or 0, not an exception
+        s = np.ldexp(1.0, int(binary_scale))
     if bits_per_value == 0:  # a constant field
         return np.full(count, reference * d)
     raw = np.frombuffer(buf, dtype=np.uint8)
@@ -55,5 +57,5 @@ def unpack(buf, first, count, bits_per_value, reference, binary_scale, decimal_s
         weights = np.left_shift(np.uint64(1), np.arange(bits_per_value - 1, -1, -1,
                                                         dtype=np.uint64))
         x = bits.reshape(count, bits_per_value).astype(np.uint64) @ weights
-    s = 2.0 ** binary_scale
-    return (x.astype(np.float64) * s + reference) * d
+    with np.errstate(over="ignore", invalid="ignore"):
+        return (x.astype(np.float64) * s + reference) * d
