@@ -80,8 +80,9 @@ from windcur.physics import wrap360
 from windcur.walk import walk_forward
 
 #: a forecast walk with at most this many segments x states evaluates every segment under every
-#: state at once (about 1 kB of scratch memory each); a longer one evaluates block by block
-WALK_TABLE_MAX = 2 ** 15
+#: state at once (about 2.5 µs and 120 bytes each); a longer one evaluates block by block (about
+#: 3 ms a state in force), which is then as fast: benchmarks/walk.py measures both
+WALK_TABLE_MAX = 2 ** 17
 
 
 @dataclass(frozen=True)
