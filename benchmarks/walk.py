@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 import windcur
-import windcur.passage as passage
+from windcur import passage
 
 ROOT = Path(__file__).resolve().parent.parent
 
