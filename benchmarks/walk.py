@@ -60,8 +60,8 @@ def main():
         times = {}
         for way, cap in (("table", 10 ** 12), ("blocks", 0)):
             passage.WALK_TABLE_MAX = cap
-            times[way] = best(lambda: windcur.plan(route, ship, forecast=fc,
-                                                   max_leg_nm=max_leg), args.repeat)
+            times[way] = best(lambda m=max_leg: windcur.plan(route, ship, forecast=fc,
+                                                             max_leg_nm=m), args.repeat)
         passage.WALK_TABLE_MAX = limit
         n = len(times["table"][1].segments.leg)
         states = len(fc.fields["wind_u_ms"].time_s) + 1
