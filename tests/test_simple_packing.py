@@ -64,18 +64,25 @@ def test_rows_unpacked_as_eccodes_decodes_them(edition, bits, decimal):
         np.testing.assert_allclose(got, want[first:first + count], rtol=1e-13, atol=1e-12)
 
 
-def test_a_constant_field_has_no_bits():
+@pytest.mark.parametrize("edition", [1, 2])
+@pytest.mark.parametrize("decimal", [0, -1, 2])
+def test_a_constant_field_has_no_bits(edition, decimal):
+    """eccodes packs a constant in the reference value alone, unscaled by the decimal factor,
+    and reads it back so: windcur reads it as eccodes does (7.3, not 7.3 x 10^-D)."""
     import eccodes as ec
 
-    h = one_message(2, 16, np.full((23, 37), 7.25))
+    h = one_message(edition, 16, np.full((23, 37), 7.3), decimal=decimal)
     try:
-        assert ec.codes_get_long(h, "bitsPerValue") == 0  # eccodes packs a constant in R alone
+        assert ec.codes_get_long(h, "bitsPerValue") == 0
+        assert ec.codes_get_long(h, "decimalScaleFactor") == decimal
+        want = ec.codes_get_values(h)
         got = simple_packing.unpack(b"", 40, 10, 0, ec.codes_get_double(h, "referenceValue"),
                                     ec.codes_get_long(h, "binaryScaleFactor"),
                                     ec.codes_get_long(h, "decimalScaleFactor"))
     finally:
         ec.codes_release(h)
-    assert got.tolist() == [7.25] * 10
+    assert got.tolist() == want[40:50].tolist()
+    assert got[0] == pytest.approx(7.3, rel=1e-6)
 
 
 def test_wider_than_32_bits_is_left_to_eccodes():
@@ -104,8 +111,8 @@ def test_read_forecast_takes_the_rows_of_the_box_without_eccodes_decoding(
         np.radians(lat))
     path = tmp_path / f"w.grib{edition}"
     write_grib(path, wind(grid, values, bits=13), edition=edition)
-    box = (-12.5, 20.2, 15.0, 41.7)
-    pts = (np.array([21.0, 30.3, 41.6]), np.array([-12.0, 0.4, 14.9]))
+    box = (-12.5, 30.2, 15.0, 37.7)  # rows 28N-40N: 7 of the 41
+    pts = (np.array([30.3, 34.0, 37.6]), np.array([-12.0, 0.4, 14.9]))
 
     def no_pread(*a):
         raise OSError(29, "Illegal seek")
@@ -121,6 +128,10 @@ def test_read_forecast_takes_the_rows_of_the_box_without_eccodes_decoding(
         by_windcur = read_forecast(path, bbox=box).sample(*pts, T0)
     assert by_windcur.wind_u_ms.tolist() == by_eccodes.wind_u_ms.tolist()
     assert by_windcur.wind_v_ms.tolist() == by_eccodes.wind_v_ms.tolist()
+    with monkeypatch.context() as m:  # more than a quarter of the rows: eccodes decodes them
+        m.setattr(simple_packing, "unpack", refuse)
+        wide = read_forecast(path, bbox=(-12.5, 10.0, 15.0, 41.7)).sample(*pts, T0)
+    assert wide.wind_u_ms.tolist() == by_eccodes.wind_u_ms.tolist()
     if edition == 2:  # the same field in complex packing: left to eccodes, the same numbers
         other = tmp_path / "complex.grib2"
         write_grib(other, wind(grid, values, bits=13,

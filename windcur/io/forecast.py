@@ -27,7 +27,9 @@ References
 
 from __future__ import annotations
 
+import calendar
 import contextlib
+import datetime
 import os
 import sys
 import tempfile
@@ -319,6 +321,8 @@ class _Grib:
                 except ec.GribInternalError as e:
                     raise InputError(path, message=(
                         f"cannot be decoded: GRIB message {number}: {e}")) from None
+                except _BadTime as e:
+                    raise InputError(path, message=f"GRIB message {number}: {e}") from None
                 finally:
                     self._fd = None
                     ec.codes_grib_multi_support_reset_file(f)
@@ -528,6 +532,14 @@ class _Grib:
             pid, units = None, None
         label = f"{short} (paramId {pid}, {level_text})" if pid is not None else \
             f"{short} ({level_text})"
+        ni, nj = geometry[0], geometry[1]
+        count, what = gl(h, "numberOfDataPoints"), "data points"
+        if ni * nj == count and not gl(h, "bitmapPresent"):  # then one packed value a point
+            count, what = gl(h, "numberOfCodedValues"), "values"
+        if ni * nj != count:  # before the grid's axes are made from Ni and Nj
+            raise InputError(path, field=short, message=(
+                f"{label}: a grid of Ni x Nj = {ni} x {nj} = {ni * nj} points, but the message "
+                f"has {count} {what}: expected one per grid point"))
         grid_info = self._grids.get(geometry)
         if grid_info is None:
             try:
@@ -579,8 +591,8 @@ class _Grib:
 
     def _simple_rows(self, h, rd, fd):
         """(first file row, the file rows ``rd`` needs [float64, nrows x Ni]) of a message in
-        simple packing with no bitmap and rows stored one after another; None for any other
-        (left to eccodes)."""
+        simple packing with no bitmap and rows stored one after another, when they are at most
+        a quarter of the field's; None for any other (left to eccodes)."""
         ec = self.ec
         gl = ec.codes_get_long
         nj, ni, jcons = rd.shape
@@ -596,9 +608,13 @@ class _Grib:
                 or gl(h, "numberOfValues") != nj * ni:
             return None
         data_at = gl(h, "offsetBeforeData")
-        if data_at + simple_packing.byte_span(0, nj * ni, bits)[1] > gl(h, "totalLength"):
+        section = "7" if rd.edition == 2 else "4"  # the data section
+        end = gl(h, f"offsetSection{section}") + gl(h, f"section{section}Length")
+        if data_at + simple_packing.byte_span(0, nj * ni, bits)[1] > end:
             return None  # the data section is shorter than the grid: eccodes says why
         r0, r1 = int(rd.rows.min()), int(rd.rows.max())
+        if (r1 - r0 + 1) * 4 > nj:  # eccodes decodes a whole field 1.5-4x faster than numpy
+            return None
         first, count = r0 * ni, (r1 - r0 + 1) * ni
         start, size = simple_packing.byte_span(first, count, bits)
         if fd is not None:
@@ -634,21 +650,28 @@ class _Grib:
         """Decode the margin steps still wanted; the pieces (with their file order) and
         warnings."""
         start, end = self.window if self.window is not None else (None, None)
-        for (role, member, side), (t, h, rd) in list(self.pending.items()):
-            try:
-                if rd.dropped:
-                    continue
-                have = [k[2] for k in self.taken if k[0] == role and k[1] == member]
-                if side == "before" and any(x <= start for x in have):
-                    continue
-                if side == "after" and any(x >= end for x in have):
-                    continue
-                if (role, member, t) not in self.taken:
-                    rd.data[(member, t)] = self._decode(h, rd)
-                    self.taken[(role, member, t)] = rd.file
-            finally:
+        pending, self.pending = self.pending, {}
+        try:
+            with _quiet(self.ec):
+                for (role, member, side), (t, h, rd) in pending.items():
+                    if rd.dropped:
+                        continue
+                    have = [k[2] for k in self.taken if k[0] == role and k[1] == member]
+                    if side == "before" and any(x <= start for x in have):
+                        continue
+                    if side == "after" and any(x >= end for x in have):
+                        continue
+                    if (role, member, t) not in self.taken:
+                        try:
+                            rd.data[(member, t)] = self._decode(h, rd)
+                        except self.ec.GribInternalError as e:
+                            raise InputError(rd.file, message=(
+                                f"cannot be decoded: {rd.label} valid {time_text(t)}: "
+                                f"{e}")) from None
+                        self.taken[(role, member, t)] = rd.file
+        finally:
+            for _t, h, _rd in pending.values():
                 self.ec.codes_release(h)
-        self.pending.clear()
         for (later, earlier), (labels, count) in self.dups.items():
             self.warnings.append(duplicate_warning(later, earlier, labels, count))
         available = {}
@@ -762,9 +785,18 @@ def _level_value(ec, h, edition, level_type):
 
 
 def _valid_time(ec, h, edition, cache):
-    """(valid time, reference time) [POSIX s] of a message (``cache``: date, time -> s)."""
+    """(valid time, reference time) [POSIX s] of a message (``cache``: date, time -> s).
+
+    The reference time is read from its octets (year, month, day, hour, minute): eccodes'
+    ``dataDate`` and ``dataTime`` print a warning of their own on a date that does not exist,
+    which windcur refuses in its own words."""
     gl = ec.codes_get_long
-    key = (gl(h, "dataDate"), gl(h, "dataTime"))
+    if edition == 2:
+        year = gl(h, "year")
+    else:
+        year = (gl(h, "centuryOfReferenceTimeOfData") - 1) * 100 + gl(h, "yearOfCentury")
+    key = (year * 10000 + gl(h, "month") * 100 + gl(h, "day"),
+           gl(h, "hour") * 100 + gl(h, "minute"))
     ref = cache.get(key)
     if ref is None:
         ref = cache[key] = _seconds(*key)
@@ -772,7 +804,7 @@ def _valid_time(ec, h, edition, cache):
         unit = _TIME_UNITS.get(gl(h, "indicatorOfUnitOfTimeRange"))
         if unit is not None:
             return ref + gl(h, "forecastTime") * unit, ref
-    return _seconds(gl(h, "validityDate"), gl(h, "validityTime")), ref
+    return _seconds(gl(h, "validityDate"), gl(h, "validityTime"), "validity"), ref
 
 
 def _corner(ec, h):
@@ -820,11 +852,22 @@ def _as_slice(idx):
     return idx
 
 
-def _seconds(date, hhmm):
-    """POSIX seconds of a GRIB date (YYYYMMDD) and time (HHMM)."""
-    d = np.datetime64(f"{date // 10000:04d}-{date // 100 % 100:02d}-{date % 100:02d}", "s")
-    return float((d - np.datetime64(0, "s")) / np.timedelta64(1, "s")
-                 + (hhmm // 100) * 3600 + (hhmm % 100) * 60)
+class _BadTime(ValueError):
+    """A GRIB date or time that is no date or time (the message says which)."""
+
+
+def _seconds(date, hhmm, what="reference"):
+    """POSIX seconds of a GRIB date (YYYYMMDD) and time (HHMM); :class:`_BadTime` for a day,
+    month, hour or minute that does not exist."""
+    y, m, d = date // 10000, date // 100 % 100, date % 100
+    hh, mm = hhmm // 100, hhmm % 100
+    try:
+        day = datetime.date(y, m, d)
+    except (ValueError, OverflowError):
+        raise _BadTime(f"{what} date {date}: expected a date as YYYYMMDD") from None
+    if not (0 <= hh < 24 and 0 <= mm < 60):
+        raise _BadTime(f"{what} time {hhmm:04d}: expected a time as HHMM") from None
+    return float(calendar.timegm(day.timetuple()) + hh * 3600 + mm * 60)
 
 
 def _member(ec, h, edition, template):

@@ -21,17 +21,18 @@ References
 from __future__ import annotations
 
 import numpy as np
+from numpy.lib.stride_tricks import as_strided
 
 #: widest packed integer unpacked here (eccodes allows more; wider ones are left to it)
 MAX_BITS = 32
 
 
 def byte_span(first, count, bits_per_value):
-    """(first byte, number of bytes) of data holding values ``first`` to ``first + count - 1``,
-    counted from the start of the packed data."""
-    start_bit = first * bits_per_value
+    """(first byte, number of bytes), counted from the start of the packed data, of the values
+    ``first`` to ``first + count - 1``: from the value at or before ``first`` whose index is a
+    multiple of 8 (which starts on a byte: eight values fill ``bits_per_value`` bytes)."""
+    start = (first - first % 8) * bits_per_value // 8
     end_bit = (first + count) * bits_per_value
-    start = start_bit // 8
     return start, (end_bit + 7) // 8 - start
 
 
@@ -39,23 +40,41 @@ def unpack(buf, first, count, bits_per_value, reference, binary_scale, decimal_s
     """Values ``first`` to ``first + count - 1`` of a simple-packed field [float64].
 
     ``buf`` holds the bytes given by :func:`byte_span` for the same ``first``, ``count`` and
-    ``bits_per_value`` (so it starts at the byte holding the first value's first bit).
+    ``bits_per_value``. A field of 0 bits is the constant ``reference``, unscaled, as eccodes
+    reads (and writes) it.
     """
     if not 0 <= bits_per_value <= MAX_BITS:
         raise ValueError(f"{bits_per_value} bits per value: at most {MAX_BITS} unpacked here")
+    if bits_per_value == 0:  # a constant field
+        return np.full(count, float(reference))
     with np.errstate(over="ignore", under="ignore"):  # as eccodes: scale factors out of range
         d = np.power(10.0, -float(decimal_scale))  # give inf or 0, not an exception
         s = np.ldexp(1.0, int(binary_scale))
-    if bits_per_value == 0:  # a constant field
-        return np.full(count, reference * d)
-    raw = np.frombuffer(buf, dtype=np.uint8)
-    skip = first * bits_per_value % 8
-    if skip == 0 and bits_per_value in (8, 16, 32):
-        x = raw[:count * bits_per_value // 8].view(f">u{bits_per_value // 8}")
-    else:
-        bits = np.unpackbits(raw)[skip:skip + count * bits_per_value]
-        weights = np.left_shift(np.uint64(1), np.arange(bits_per_value - 1, -1, -1,
-                                                        dtype=np.uint64))
-        x = bits.reshape(count, bits_per_value).astype(np.uint64) @ weights
+    lead = first % 8
+    x = _integers(np.frombuffer(buf, dtype=np.uint8), lead + count, bits_per_value)[lead:]
     with np.errstate(over="ignore", invalid="ignore"):
-        return (x.astype(np.float64) * s + reference) * d
+        return (x * s + reference) * d
+
+
+def _integers(raw, count, bits):
+    """The first ``count`` unsigned integers of ``bits`` bits each, big-endian, one after the
+    other from the first bit of the bytes ``raw`` [float64].
+
+    Eight values fill ``bits`` bytes, so the k-th value of every group of eight starts at the
+    same bit of its group's bytes: for each k, the 8 bytes from the one holding it are read as
+    one big-endian integer (a strided view, no copy) and shifted into place; a few numpy
+    passes a value whatever the width."""
+    if bits in (8, 16, 32):
+        return raw[:count * bits // 8].view(f">u{bits // 8}").astype(np.float64)
+    groups = -(-count // 8)
+    buf = np.zeros(groups * bits + 8, dtype=np.uint8)  # 8 bytes past the last group
+    n = min(len(raw), groups * bits)
+    buf[:n] = raw[:n]
+    out = np.empty((groups, 8), dtype=np.float64)
+    mask = np.uint64((1 << bits) - 1)
+    for k in range(8):
+        b0, shift = divmod(k * bits, 8)
+        window = as_strided(buf[b0:], shape=(groups, 8), strides=(bits, 1), writeable=False)
+        word = window.view(">u8")[:, 0].astype(np.uint64)
+        out[:, k] = (word >> np.uint64(64 - bits - shift)) & mask
+    return out.ravel()[:count]

@@ -1,0 +1,112 @@
+"""GRIB files whose headers lie, byte-patched after eccodes wrote them: a data section shorter
+than its bits per value say, dates and times that do not exist, a grid larger than its data.
+Each is one ``Error:`` line naming the file (exit 1), whether the message is decoded while the
+file is read or afterwards (the step before or after the times asked for); no eccodes line on
+stderr, no traceback."""
+
+import numpy as np
+import pytest
+from conftest import invoke
+from forecast_files import grid_keys, write_grib
+
+from windcur.errors import InputError
+from windcur.io.forecast import read_forecast
+
+pytestmark = pytest.mark.requires_eccodes
+
+T0 = np.datetime64("2027-03-01T00:00", "s")
+GRID = grid_keys(40.0, 340.0, 30.0, 354.0, 15, 11)  # 1°, 40N-30N, 20W-6W
+
+
+def wind(tmp_path, edition=2, bits=8, steps=(0, 24, 48)):
+    path = tmp_path / f"w.grib{edition}"
+    values = np.linspace(-8.0, 8.0, 165).reshape(11, 15)
+    write_grib(path, [{"param": p, "level": ("heightAboveGround", 10) if edition == 2 else
+                       ("surface", 0), "grid": GRID, "values": values, "step": s, "bits": bits}
+                      for s in steps for p in (165, 166)], edition=edition)
+    return path
+
+
+def patch(path, out, edits):
+    """Copy of a GRIB file with bytes replaced in every message: key -> bytes at the key's
+    offset (eccodes' codes_get_offset)."""
+    import eccodes as ec
+
+    data = bytearray(path.read_bytes())
+    with open(path, "rb") as f:
+        while True:
+            h = ec.codes_grib_new_from_file(f)
+            if h is None:
+                break
+            try:
+                at = int(ec.codes_get_double(h, "offset"))
+                for key, value in edits.items():
+                    k = at + ec.codes_get_offset(h, key)
+                    data[k:k + len(value)] = value
+            finally:
+                ec.codes_release(h)
+    out.write_bytes(bytes(data))
+    return out
+
+
+def one_error(result, path):
+    assert result.exit_code == 1, result.stdout
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"Error: {path}: "), result.stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize("edition", [1, 2])
+def test_a_data_section_shorter_than_its_bits_say(tmp_path, edition):
+    """8 bits a value written, 16 claimed: eccodes refuses to decode it, and so does windcur
+    (its own unpacking checks the section's length, not the message's)."""
+    bad = patch(wind(tmp_path, edition), tmp_path / f"short.grib{edition}",
+                {"bitsPerValue": bytes([16])})
+    # GRIB 2 says how many values; GRIB 1's count follows from the section's length
+    said = "cannot be decoded" if edition == 2 else "= 165 points, but the message has 82 values"
+    for times in (None, (T0 + np.timedelta64(6, "h"),) * 2):  # read, or a margin step
+        with pytest.raises(InputError, match=said):
+            read_forecast(bad, times=times)
+    r = invoke("current", "--forecast", bad, "--lat", "35N", "--lon", "10W", "--time",
+               "2027-03-01T06:00Z")
+    assert said in one_error(r, bad)
+
+
+@pytest.mark.parametrize("edition", [1, 2])
+@pytest.mark.parametrize("key,value,said", [
+    ("day", 0, "reference date 20270300: expected a date as YYYYMMDD"),
+    ("day", 30, "reference date 20270330"),  # March 30th exists: the control
+    ("month", 2, None),
+    ("month", 13, "reference date 20271301: expected a date as YYYYMMDD"),
+    ("hour", 25, "reference time 2500: expected a time as HHMM"),
+    ("minute", 75, "reference time 0075: expected a time as HHMM"),
+])
+def test_a_date_or_time_that_does_not_exist(tmp_path, edition, key, value, said):
+    edits = {key: bytes([value])}
+    if key == "month" and value == 2:  # February 30th
+        edits["day"] = bytes([30])
+    bad = patch(wind(tmp_path, edition), tmp_path / f"date.grib{edition}", edits)
+    r = invoke("forecast", bad)
+    if said == "reference date 20270330":
+        assert r.exit_code == 0, r.stderr
+        assert "valid 2027-03-30T00:00Z" in r.stdout
+        return
+    line = one_error(r, bad)
+    assert line.endswith(f"GRIB message 1: {said or 'reference date 20270230: expected a date as YYYYMMDD'}")
+    with pytest.raises(InputError, match="GRIB message 1: reference"):
+        read_forecast(bad)
+
+
+@pytest.mark.parametrize("edition", [1, 2])
+def test_a_grid_larger_than_its_data_is_refused_before_it_is_made(tmp_path, edition):
+    """Ni = Nj = 65534 (GRIB 1) or 2^31 - 1 (GRIB 2) over 165 values: refused before the grid's
+    axes are allocated (gigabytes), naming the sizes."""
+    big = (2 ** 31 - 1).to_bytes(4, "big") if edition == 2 else (65534).to_bytes(2, "big")
+    bad = patch(wind(tmp_path, edition), tmp_path / f"huge.grib{edition}", {"Ni": big, "Nj": big})
+    for command in (("forecast", bad), ("current", "--forecast", bad, "--lat", "35N", "--lon",
+                                        "10W", "--time", "2027-03-01T06:00Z")):
+        line = one_error(invoke(*command), bad)
+        n = int.from_bytes(big, "big")
+        what = "data points" if edition == 2 else "values"  # GRIB 1 counts points from Ni, Nj
+        assert f"a grid of Ni x Nj = {n} x {n} = {n * n} points, but the message has 165 " \
+               f"{what}: expected one per grid point" in line
