@@ -110,3 +110,26 @@ def test_a_grid_larger_than_its_data_is_refused_before_it_is_made(tmp_path, edit
         what = "data points" if edition == 2 else "values"  # GRIB 1 counts points from Ni, Nj
         assert f"a grid of Ni x Nj = {n} x {n} = {n * n} points, but the message has 165 " \
                f"{what}: expected one per grid point" in line
+
+
+@pytest.mark.parametrize("edition", [1, 2])
+def test_infinite_values_and_negative_wind_speeds(tmp_path, edition):
+    """A binary scale factor of 1024 overflows every value to infinity (eccodes too): that is
+    bad data, not masked cells; a speed-and-direction wind with a negative speed is refused
+    (it would become a wind from the opposite side)."""
+    bad = patch(wind(tmp_path, edition), tmp_path / f"inf.grib{edition}",
+                {"binaryScaleFactor": bytes([0x04, 0x00])})
+    r = invoke("route", "sample_routes/gibraltar-anegada.csv", "--speed", "15", "--depart",
+               "2027-03-01T00:00Z", "--forecast", bad, "--wind", "10", "--wind-from", "90")
+    assert one_error(r, bad).endswith("10u has infinite values (the first valid "
+                                      "2027-03-01T00:00Z): expected finite numbers, masked "
+                                      "cells as missing data")
+    ws = tmp_path / "ws.grib2"
+    values = np.full((11, 15), -8.0)
+    write_grib(ws, [{"param": (0, 2, n), "level": ("heightAboveGround", 10), "grid": GRID,
+                     "values": values if n == 1 else values * 0 + 90.0, "step": s}
+                    for s in (0, 24) for n in (1, 0)])
+    r = invoke("current", "--forecast", ws, "--lat", "35N", "--lon", "10W", "--time",
+               "2027-03-01T06:00Z")
+    assert one_error(r, ws).endswith("ws has a negative wind speed (-8 m/s, valid "
+                                     "2027-03-01T00:00Z): expected a wind speed ≥ 0")

@@ -511,3 +511,29 @@ def test_a_forecast_wind_above_50_m_s_is_refused_where_it_is_used(tmp_path):
         (f"Error: {path}: field 'wind_speed_ms': at 30.00N 30.00W on 2027-03-03T00:00Z: the "
         "forecast's wind speed is 50.6 m/s: expected a wind speed from 0 to 50 m/s (stronger "
         "winds are outside the method)")]
+
+
+@pytest.mark.parametrize("fields,said", [
+    ({"shww": -2.0, "mpww": 6.0}, ("the forecast's wave height is -2 m: expected a wave height "
+                                  "from 0 to 30 m")),
+    ({"shww": 2.0, "mpww": 0.2}, ("the forecast's wave period is 0.2 s: expected a wave period "
+                                 "from 0.5 to 30 s")),
+    ({"shww": 2.0, "mpww": 40.0}, ("the forecast's wave period is 40 s: expected a wave period "
+                                  "from 0.5 to 30 s")),
+    ({"shww": 0.0, "mpww": 0.0}, None),  # a calm sea: its period is not looked at
+    ({"ucurr": 13.0, "vcurr": 0.0}, ("the forecast's current is 25.27 kn: expected a drift "
+                                    "from 0 to 20 kn")),
+])
+def test_forecast_values_beyond_any_sea_state(tmp_path, fields, said):
+    path = tmp_path / "sea.grib2"
+    write_grib(path, uniform(ATLANTIC, range(0, 301, 6), u=-5.0, v=-5.0, **fields))
+    for command in (("route", ROUTE, "--speed", "15", "--depart", DEPART, "--forecast", path),
+                    ("current", "--forecast", path, "--lat", "30", "--lon", "-30", "--time",
+                     "2027-03-03T00:00Z")):
+        r = invoke(*command)
+        if said is None:
+            assert r.exit_code == 0, r.stderr
+            continue
+        assert r.exit_code == 1
+        (line,) = error_lines(r)
+        assert line.startswith(f"Error: {path}: field ") and line.endswith(said)

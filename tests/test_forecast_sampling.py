@@ -299,6 +299,12 @@ def test_from_arrays_refuses_bad_input():
         Forecast.from_arrays(TIMES[:1], lat, lon, wind_u_ms=np.ones((1, 2, 2)))
     with pytest.raises(ValueError, match="not evenly spaced"):
         Forecast.from_arrays(TIMES[:1], [0.0, 1.0, 3.0], lon, wave_height_m=np.ones((1, 3, 2)))
+    # beyond float32 is infinite, and an infinity is no masked cell
+    with pytest.raises(ValueError, match="wave_height_m has infinite values"):
+        Forecast.from_arrays(TIMES[:1], lat, lon, wave_height_m=np.full((1, 2, 2), 3e39))
+    with pytest.raises(ValueError, match=r"negative wind speed \(-8 m/s"):
+        Forecast.from_arrays(TIMES[:1], lat, lon, wind_speed_ms=np.full((1, 2, 2), -8.0),
+                             wind_from_deg=np.zeros((1, 2, 2)))
 
 
 def test_bbox_of_points_across_the_antimeridian():

@@ -592,6 +592,27 @@ def _where(f):
     return files[0] if files else f.provenance.get("source", "the forecast")
 
 
+def value_problem(piece: Piece) -> str | None:
+    """What is wrong with the values of a piece, in words, or None: infinities (a masked cell
+    is NaN, never infinite; a float64 beyond float32's range becomes one), negative wind
+    speeds."""
+    v = piece.values
+    label = piece.provenance.get("label", piece.name)
+    bad = np.isinf(v)
+    if bad.any():
+        t = piece.time_s[np.argwhere(bad)[0][1]]
+        return (f"{label} has infinite values (the first valid {time_text(t)}): expected finite "
+                "numbers, masked cells as missing data")
+    if piece.name == "wind_speed_ms":
+        with np.errstate(invalid="ignore"):
+            bad = v < 0
+        if bad.any():
+            k = tuple(np.argwhere(bad)[0])
+            return (f"{label} has a negative wind speed ({float(v[k]):.4g} m/s, valid "
+                    f"{time_text(piece.time_s[k[1]])}): expected a wind speed ≥ 0")
+    return None
+
+
 def _speed_direction_to_uv(parts):
     """u, v [m/s] from wind speed [m/s] and the direction it comes FROM [deg true]."""
     speed, frm = parts
@@ -859,8 +880,13 @@ class Forecast:
                 prov["sea"] = wave_sea
                 if name == "wave_period_s":
                     prov["period"] = wave_period_kind
-            pieces.append(Piece(roles[name], name, source, grid, tsec[order],
-                                a.astype(np.float32), members, prov))
+            with np.errstate(over="ignore"):  # beyond float32: infinite, refused just below
+                values = a.astype(np.float32)
+            pieces.append(Piece(roles[name], name, source, grid, tsec[order], values, members,
+                                prov))
+            problem = value_problem(pieces[-1])
+            if problem is not None:
+                raise ValueError(problem)
         return assemble(pieces, sources=(source,))
 
     @classmethod
@@ -877,8 +903,15 @@ class Forecast:
         except ImportError:
             raise MissingDependencyError("reading an xarray data set needs xarray: install "
                                          "xarray (it is not a dependency of windcur)") from None
+        if not hasattr(ds, "data_vars"):
+            raise TypeError(f"expected an xarray.Dataset, not {type(ds).__name__} (a DataArray "
+                            "becomes one with .to_dataset())")
         view = _XarrayView(ds)
         pieces, warnings = pieces_from_dataset(view, source, bbox=bbox, times=times)
+        for p in pieces:
+            problem = value_problem(p)
+            if problem is not None:
+                raise ValueError(f"{source}: {problem}")
         return assemble(pieces, warnings, (source,))
 
     # ---------------------------------------------------------------- sampling

@@ -85,9 +85,8 @@ WAVE_CURRENT_KN = Limit("wave_current_kn", 0.0, 20.0, "kn", "a wave current",
 CURRENT_DRIFT_KN = Limit("current_drift_kn", 0.0, 20.0, "kn", "a drift",
                          note="the fastest tidal races run at about 20 kn")
 #: the limits a forecast's values are held to where they are used: (field, words, unit, limit),
-#: by the upper bounds of what a typed value may be (a forecast's calm or short sea is the
-#: method's business, docs/method.md §7d; a wind above 50 m/s is outside the method, from
-#: whatever source)
+#: those of a typed value (a wind above 50 m/s is outside the method, from whatever source,
+#: docs/method.md §7d), except that the period of a calm sea (no wave height) is not looked at
 FORECAST_LIMITS = (("wind_speed_ms", "wind speed", "m/s", WIND_SPEED_MS),
                    ("wave_height_m", "wave height", "m", WAVE_HEIGHT_M),
                    ("wave_period_s", "wave period", "s", WAVE_PERIOD_S),

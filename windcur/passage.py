@@ -48,6 +48,7 @@ from windcur.limits import (
     MAX_WAVE_STEEPNESS,
     PASSAGE_H,
     SHIP_SPEED_KN,
+    WAVE_PERIOD_S,
     steepness,
 )
 from windcur.model import (
@@ -565,8 +566,8 @@ def plan(route, ship: Ship, conditions: Conditions | None = None, *, schedule=No
     if method is not None:
         cond = method.apply(cond)
     if forecast is not None:
+        _check_forecast_values(sources, route, segs, t_mid, forecast)  # before a late leg's gap
         warnings += _forecast_coverage(sample, sources, route, segs, t_mid, forecast)
-        _check_forecast_values(sources, route, segs, t_mid, forecast)
     _require_wind(cond, route, segs, schedule, conditions)
     _check_waves(cond, route, segs)
     warnings += _sea_state_warnings(sources, route, segs, schedule)
@@ -1119,7 +1120,8 @@ def _sampled(points, segs, t_mid, route, sl=slice(None), unread_ok=False):
         h, t = fc["wave_height_m"] / math.sqrt(2.0), fc["wave_period_s"]
         with np.errstate(invalid="ignore"):
             steep = steepness(h, np.where(np.isnan(t), 1.0, t)) > MAX_WAVE_STEEPNESS
-        steep &= ~np.isnan(h) & ~np.isnan(t)
+        # a period below any sea's is bad data, refused where used (_check_forecast_values)
+        steep &= ~np.isnan(h) & ~np.isnan(t) & ~(t < WAVE_PERIOD_S.lo)
         if steep.any():
             fc["wave_period_s"] = np.where(steep, np.nan, t)
             warnings.append(f"{route.source}: {_legs_text(segs.leg[sl][steep])}: the forecast's "
@@ -1177,9 +1179,10 @@ def _forecast_coverage(sample, sources, route, segs, t_mid, forecast):
 
 
 def _check_forecast_values(sources, route, segs, t_mid, forecast):
-    """An :class:`InputError` for a forecast value used on a segment above what windcur takes
-    from any source (a wind above 50 m/s, a wave higher than 30 m...), naming the file, the
-    first leg, its position and time, and the value."""
+    """An :class:`InputError` for a forecast value used on a segment outside what windcur takes
+    from any source (a wind above 50 m/s, a negative wave height, a period under 0.5 s in a
+    sea that has waves, an infinity...), naming the file, the first leg, its position and time,
+    and the value."""
     from windcur.forecast import position_text, time_text
 
     n = len(segs.leg)
@@ -1188,9 +1191,13 @@ def _check_forecast_values(sources, route, segs, t_mid, forecast):
         used = origin(sources, f, (n,)) == k_forecast
         if not used.any():
             continue
-        v = np.broadcast_to(dict(sources)["forecast"][f], (n,))
+        given = dict(sources)["forecast"]
+        v = np.broadcast_to(given[f], (n,))
         with np.errstate(invalid="ignore"):
-            bad = used & ~(v <= limit.hi)
+            low = v < limit.lo
+            if f == "wave_period_s":  # a calm sea's period is not looked at
+                low &= np.broadcast_to(given["wave_height_m"], (n,)) > 0
+            bad = used & (low | ~(v <= limit.hi))
         if not bad.any():
             continue
         i = int(np.argmax(bad))

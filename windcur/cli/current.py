@@ -191,7 +191,9 @@ def _from_forecast(paths, lat, lon, when, u10, kw):
                 if out["sources"].get("waves") == "forecast"}}
     for f, what, unit, limit in FORECAST_LIMITS:
         v = used.get(f)
-        if v is not None and not v <= limit.hi:
+        h = used.get("wave_height_m")
+        calm = f == "wave_period_s" and not (h is not None and h > 0)  # its period not looked at
+        if v is not None and not (limit.contains(v) or (calm and v <= limit.hi)):
             raise InputError(", ".join(fc.sources), field=f, message=(
                 f"at {where}: the forecast's {what} is {v:.4g} {unit}: expected "
                 f"{limit.expected}"))

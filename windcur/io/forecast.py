@@ -56,6 +56,7 @@ from windcur.forecast import (
     read_plan,
     time_text,
     to_seconds,
+    value_problem,
 )
 from windcur.forecast import DatasetView as _DatasetView
 from windcur.io import simple_packing
@@ -1002,6 +1003,11 @@ def read_forecast(paths, *, bbox=None, times=None) -> Forecast:
         ordered += pieces
         warnings = w + warnings
     ordered.sort(key=lambda op: op[0])
+    for _o, p in ordered:
+        problem = value_problem(p)
+        if problem is not None:
+            raise InputError(p.source, field=p.provenance.get("shortName", p.name),
+                             message=problem)
     forecast = assemble([p for _o, p in ordered], warnings, paths)
     if not forecast.fields:
         raise _nothing_read(paths, [p for _o, p in ordered], window, forecast.warnings)
