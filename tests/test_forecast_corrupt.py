@@ -133,3 +133,69 @@ def test_infinite_values_and_negative_wind_speeds(tmp_path, edition):
                "2027-03-01T06:00Z")
     assert one_error(r, ws).endswith("ws has a negative wind speed (-8 m/s, valid "
                                      "2027-03-01T00:00Z): expected a wind speed ≥ 0")
+
+
+def _message(param, step, values, **keys):
+    import eccodes as ec
+
+    h = ec.codes_grib_new_from_samples("regular_ll_sfc_grib2")
+    for k, v in {**GRID, "discipline": param[0], "parameterCategory": param[1],
+                 "parameterNumber": param[2], "typeOfFirstFixedSurface": 1, "stepUnits": 1,
+                 "dataDate": 20270301, "dataTime": 0, "step": step, "bitsPerValue": 16,
+                 **keys}.items():
+        ec.codes_set(h, k, v)
+    ec.codes_set_values(h, np.asarray(values, dtype=float).ravel())
+    return h
+
+
+def test_multi_field_messages_after_single_ones_are_read(tmp_path):
+    """ucurr and vcurr one message each at step 0, then packed together (NCEP's multi-field
+    messages) at 24 h and 48 h: windcur reads every step of both, as eccodes does."""
+    import eccodes as ec
+
+    path = tmp_path / "currents.grib2"
+    with open(path, "wb") as f:
+        for n, v in ((2, 0.5), (3, 0.5)):
+            h = _message((10, 1, n), 0, np.full(165, v))
+            ec.codes_write(h, f)
+            ec.codes_release(h)
+        for step in (24, 48):
+            m = ec.codes_grib_multi_new()
+            hu = _message((10, 1, 2), step, np.full(165, 0.5))
+            hv = _message((10, 1, 3), step, np.full(165, -0.25))
+            ec.codes_grib_multi_append(hu, 4, m)
+            ec.codes_grib_multi_append(hv, 4, m)
+            ec.codes_grib_multi_write(m, f)
+            ec.codes_grib_multi_release(m)
+            ec.codes_release(hu)
+            ec.codes_release(hv)
+    fc = read_forecast(path)
+    assert fc.warnings == []
+    v = fc.fields["current_v_ms"]
+    assert ((v.time_s - v.time_s[0]) / 3600).tolist() == [0, 24, 48]
+    assert v.values[0, :, 5, 5].tolist() == [0.5, -0.25, -0.25]
+
+
+def test_a_second_grid_with_the_same_first_point_and_size_is_not_mixed_in(tmp_path):
+    """Step 24 h scans westward from the same first point, over the same number of points: it
+    is another grid (30W-20W, not 20W-6W), left out with a warning."""
+    import eccodes as ec
+
+    path = tmp_path / "two-grids.grib2"
+    lon = np.linspace(-20.0, -6.0, 15)
+    with open(path, "wb") as f:
+        for step, keys, lon_row in (
+                (0, {}, lon),
+                (24, {"iScansNegatively": 1, "longitudeOfLastGridPointInDegrees": 326.0},
+                 np.linspace(-20.0, -34.0, 15))):
+            for n in (2, 3):
+                h = _message((0, 2, n), step, np.tile(lon_row + 15.0, (11, 1)),
+                             typeOfFirstFixedSurface=103, scaleFactorOfFirstFixedSurface=0,
+                             scaledValueOfFirstFixedSurface=10, **keys)
+                ec.codes_write(h, f)
+                ec.codes_release(h)
+    fc = read_forecast(path)
+    assert len(fc.fields["wind_u_ms"].time_s) == 1
+    assert any("10u (heightAboveGround 10) on a second grid not used" in w for w in fc.warnings)
+    # 35N 10W on the first grid: u = lon + 15 = 5
+    assert float(fc.sample(35.0, -10.0, T0).wind_u_ms) == pytest.approx(5.0, abs=1e-3)

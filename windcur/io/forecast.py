@@ -293,8 +293,7 @@ class _Grib:
             (ec.codes_grib_multi_support_on if multi else ec.codes_grib_multi_support_off)()
             self.multi = multi
         info = {"file": path, "format": set(), "messages": 0, "matched": 0, "regular": 0,
-                "other_keys": {}, "other_names": {}, "refused": Counter(), "refused_params": [],
-                "checked": set()}
+                "other_keys": {}, "other_names": {}, "refused": Counter(), "refused_params": []}
         self.files.append(info)
         try:
             with _quiet(ec), open(path, "rb") as f:
@@ -429,10 +428,8 @@ class _Grib:
                 info.setdefault("refused_params_grid", grid_type)
             return False
         info["regular"] += 1
-        if ed == 2 and not self.multi and (code[:2] == (0, 2) or code not in info["checked"]):
-            info["checked"].add(code)  # NCEP's multi-field messages are winds: all looked at
-            if _several_fields(ec, h):
-                raise _NeedMulti()
+        if ed == 2 and not self.multi and _several_fields(ec, h):  # every message: a file
+            raise _NeedMulti()  # may pack some steps of a parameter, and not others
         if rank is None:
             if cheap not in info["other_keys"]:
                 info["other_keys"][cheap] = 0
@@ -456,7 +453,7 @@ class _Grib:
             geometry = _geometry(ec, h)
             rd = self._new_role(h, path, order, role, name, extra, ed, code, geometry)
             self.roles[(path, role)] = rd
-        elif _corner(ec, h) != rd.geometry[:4]:  # the first point and the size tell a grid
+        elif _geometry(ec, h) != rd.geometry:  # corners, size and scanning
             self.warnings.append(f"{path}: {rd.label} on a second grid not used (the first grid "
                                  f"{rd.full_grid.area_text()} is)")
             return False
@@ -806,13 +803,6 @@ def _valid_time(ec, h, edition, cache):
         if unit is not None:
             return ref + gl(h, "forecastTime") * unit, ref
     return _seconds(gl(h, "validityDate"), gl(h, "validityTime"), "validity"), ref
-
-
-def _corner(ec, h):
-    """(Ni, Nj, first latitude, first longitude): what :func:`_geometry` starts with."""
-    gl, gd = ec.codes_get_long, ec.codes_get_double
-    return (gl(h, "Ni"), gl(h, "Nj"), gd(h, "latitudeOfFirstGridPointInDegrees"),
-            gd(h, "longitudeOfFirstGridPointInDegrees"))
 
 
 def _geometry(ec, h):
