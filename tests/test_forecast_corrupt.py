@@ -199,3 +199,18 @@ def test_a_second_grid_with_the_same_first_point_and_size_is_not_mixed_in(tmp_pa
     assert any("10u (heightAboveGround 10) on a second grid not used" in w for w in fc.warnings)
     # 35N 10W on the first grid: u = lon + 15 = 5
     assert float(fc.sample(35.0, -10.0, T0).wind_u_ms) == pytest.approx(5.0, abs=1e-3)
+
+
+def test_a_fifo_is_refused_before_it_is_opened(tmp_path):
+    """Opening a FIFO waits for a writer, and a pipe can be read once only: refused at once."""
+    import os
+
+    fifo = tmp_path / "forecast.grib2"
+    os.mkfifo(fifo)
+    for command in (("forecast", fifo), ("route", "sample_routes/gibraltar-anegada.csv",
+                                         "--speed", "15", "--depart", "2027-03-01T00:00Z",
+                                         "--forecast", fifo)):
+        line = one_error(invoke(*command), fifo)
+        assert line.endswith("is not a regular file (a pipe, FIFO or device): expected a GRIB "
+                             "or NetCDF file on disk (save a download or a pipe's output to a "
+                             "file first)")

@@ -275,3 +275,23 @@ def test_describe_netcdf(tmp_path):
     assert by["swh"]["masked_share"] == round(25 / (61 * 360), 4)
     assert by["u10"]["valid_from"] == "2027-03-01T00:00Z" and by["u10"]["step_h"] == [6.0]
     assert "no surface current: no background current unless one is given" in d["missing"]
+
+
+def test_a_time_thousands_of_years_away_is_refused(tmp_path):
+    """1e300 hours after the reference overflows int64 seconds: refused, not read as garbage."""
+    path = tmp_path / "far.nc"
+    with netCDF4.Dataset(path, "w") as ds:
+        for name, n in (("time", 3), ("latitude", 3), ("longitude", 3)):
+            ds.createDimension(name, n)
+        t = ds.createVariable("time", "f8", ("time",))
+        t.units = "hours since 2027-03-01 00:00:00"
+        t[:] = [0.0, 1e300, 48.0]
+        for name, values in (("latitude", [30.0, 31.0, 32.0]), ("longitude", [0.0, 1.0, 2.0])):
+            ds.createVariable(name, "f8", (name,))[:] = values
+        for name in ("u10", "v10"):
+            v = ds.createVariable(name, "f4", ("time", "latitude", "longitude"))
+            v.units = "m s**-1"
+            v[:] = np.ones((3, 3, 3))
+    with pytest.raises(InputError, match="a time value of 1e.300 hours since .* is more than "
+                                         "10 000 years from it"):
+        read_forecast(path)

@@ -377,3 +377,16 @@ def test_a_forecast_extended_with_later_steps():
                           whole.sample(0.5, 0.5, when).wave_height_m)
     other = Forecast.from_arrays(TIMES[1:], [0.0, 2.0], lon, wave_height_m=np.ones((3, 2, 2)))
     assert early.extended(other) is None  # another grid: read again instead
+
+
+def test_nan_positions_have_no_data_and_nan_times_are_refused():
+    lat, lon = np.array([0.0, 1.0]), np.array([0.0, 1.0])
+    fc = Forecast.from_arrays(TIMES[:2], lat, lon, wave_height_m=np.ones((2, 2, 2)))
+    s = fc.sample([np.nan, 0.5, 0.5], [0.5, np.inf, 0.5], TIMES[0])
+    assert s.no_data["wave_height"].tolist() == [NoData.OUTSIDE_AREA, NoData.OUTSIDE_AREA,
+                                                 NoData.OK]
+    assert np.isnan(s.wave_height_m[:2]).all() and s.wave_height_m[2] == 1.0
+    with pytest.raises(ValueError, match="time: NaT at position 1: expected valid times"):
+        fc.sample(0.5, 0.5, np.array([TIMES[0], "NaT"], dtype="datetime64[s]"))
+    with pytest.raises(ValueError, match="time: nan at position 0"):
+        Forecast.from_arrays([np.nan, 0.0], lat, lon, wave_height_m=np.ones((2, 2, 2)))

@@ -359,7 +359,15 @@ def cf_times(values, units, calendar=None):
     v = np.asarray(values, dtype=np.float64) * scale + (sec - int(sec)) - offset
     if not np.isfinite(v).all():
         raise ValueError("time values that are not numbers (missing times)")
+    far = np.abs(v) > _CF_SPAN_S  # beyond, int64 seconds would overflow without a word
+    if far.any():
+        raise ValueError(f"a time value of {float(np.asarray(values).ravel()[np.argmax(far)]):g} "
+                         f"{m.group(1)} since {m.group(2).strip()} is more than 10 000 years "
+                         "from it: expected times within a few centuries of the reference")
     return epoch + np.round(v).astype("timedelta64[s]")
+
+
+_CF_SPAN_S = 10000 * 366 * 86400.0  #: 10 000 years [s], more than any forecast's span
 
 
 def to_seconds(time) -> np.ndarray:
@@ -375,6 +383,17 @@ def to_seconds(time) -> np.ndarray:
     if a.dtype.kind == "U":  # ISO 8601 text, UTC ("Z" allowed)
         return to_seconds(np.char.rstrip(np.char.rstrip(a, "Z"), "z").astype("datetime64[s]"))
     return a.astype(np.float64)
+
+
+def _valid_seconds(time) -> np.ndarray:
+    """:func:`to_seconds`, and a ValueError for a time that is NaT, NaN or infinite."""
+    tsec = to_seconds(time)
+    bad = ~np.isfinite(tsec)
+    if np.any(bad):
+        k = int(np.argmax(np.ravel(bad)))
+        raise ValueError(f"time: {np.ravel(np.asarray(time))[k]} at position {k}: expected "
+                         "valid times (datetime64, POSIX seconds or datetime)")
+    return tsec
 
 
 def _aware(t: datetime) -> datetime:
@@ -851,7 +870,7 @@ class Forecast:
             if len(given) == 1:
                 other = next(n for n in names if n not in fields)
                 raise ValueError(f"{given[0]} without {other}: expected both")
-        tsec = to_seconds(np.asarray(time)).ravel()
+        tsec = _valid_seconds(np.asarray(time)).ravel()
         order = np.argsort(tsec, kind="stable")
         if len(tsec) == 0 or np.any(np.diff(tsec[order]) == 0):
             raise ValueError("time: expected one or more distinct valid times")
@@ -938,7 +957,7 @@ class Forecast:
         """
         lat, lon, tsec = np.broadcast_arrays(np.asarray(lat_deg, dtype=np.float64),
                                              np.asarray(lon_deg, dtype=np.float64),
-                                             to_seconds(time))
+                                             _valid_seconds(time))
         return self._sample(lat, lon, tsec, member, None)
 
     def sampler(self, lat_deg, lon_deg) -> PointSampler:
@@ -1124,6 +1143,8 @@ def _locate(f: Field, lat, lon, tsec, m_index, space=None):
 def _space(g: Grid, lat, lon):
     """Inside-the-grid mask and the (lo, hi, weight) of rows and columns."""
     eps = _EPS_CELL
+    known = np.isfinite(lat) & np.isfinite(lon)  # a NaN position is outside every grid
+    lat, lon = np.where(known, lat, g.lat0_deg), np.where(known, lon, g.lon0_deg)
     y = (lat - g.lat0_deg) / g.dlat_deg
     with np.errstate(invalid="ignore"):
         in_lat = (y >= -eps) & (y <= g.nlat - 1 + eps)
@@ -1142,7 +1163,7 @@ def _space(g: Grid, lat, lon):
         with np.errstate(invalid="ignore"):
             in_lon = (x >= -eps) & (x <= g.nlon - 1 + eps)
         cols = _axis(x, g.nlon, in_lon)
-    inside = in_lat & in_lon
+    inside = in_lat & in_lon & known
     rows = _axis(y, g.nlat, inside)
     return inside, rows, cols
 

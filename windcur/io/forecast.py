@@ -184,6 +184,12 @@ def sniff(path) -> str:
     """``'grib'`` or ``'netcdf'``, from the file's first bytes; an :class:`InputError` for
     anything else (or a file that cannot be read)."""
     try:
+        # a pipe or FIFO could be read once only (windcur reads a forecast more than once), and
+        # opening a FIFO waits for a writer: told before anything is opened
+        if os.path.exists(path) and not os.path.isdir(path) and not os.path.isfile(path):
+            raise InputError(path, message=(
+                "is not a regular file (a pipe, FIFO or device): expected a GRIB or NetCDF file "
+                "on disk (save a download or a pipe's output to a file first)"))
         with open(path, "rb") as f:
             head = f.read(65536)
     except FileNotFoundError:
