@@ -214,3 +214,13 @@ def test_a_fifo_is_refused_before_it_is_opened(tmp_path):
         assert line.endswith("is not a regular file (a pipe, FIFO or device): expected a GRIB "
                              "or NetCDF file on disk (save a download or a pipe's output to a "
                              "file first)")
+
+
+def test_ni_missing_is_a_reduced_grid(tmp_path):
+    """Template 0 with Ni missing is a reduced latitude/longitude grid (rows of different
+    lengths), named so, not 'a regular_ll grid' refused as not regular."""
+    bad = patch(wind(tmp_path), tmp_path / "reduced.grib2", {"Ni": b"\xff\xff\xff\xff"})
+    line = one_error(invoke("forecast", bad), bad)
+    assert line.endswith("10u (paramId 165, heightAboveGround 10) is on a reduced_ll grid "
+                         "(reduced latitude/longitude): windcur reads regular "
+                         "latitude/longitude grids only")

@@ -255,8 +255,26 @@ def test_upper_air_wind_is_not_the_10_m_wind(tmp_path):
     g = grid_keys(40.0, 300.0, 10.0, 340.0, 41, 31)
     write_grib(tmp_path / "500.grib2", wind_messages(g, steps=(0,), params=((0, 2, 2), (0, 2, 3)),
                                                      level=("isobaricInhPa", 500)))
-    with pytest.raises(InputError, match="has no parameter windcur uses .*u at isobaricInhPa"):
+    with pytest.raises(InputError, match=r"has no parameter windcur uses \(10 m wind, waves, "
+                                         r"surface current\) \(u at isobaricInhPa 500 is not at "
+                                         "a level windcur uses: the wind at 10 m or the "
+                                         r"surface, .*\): found u at isobaricInhPa 500"):
         read_forecast(tmp_path / "500.grib2")
+    # a 10 m wind that is a statistic (template 8, e.g. a 6-hour mean) is no field at a time
+    import eccodes as ec
+
+    path = tmp_path / "mean.grib2"
+    write_grib(path, wind_messages(g, steps=(0,)))
+    data = bytearray()
+    with open(path, "rb") as f:
+        while (h := ec.codes_grib_new_from_file(f)) is not None:
+            ec.codes_set(h, "productDefinitionTemplateNumber", 8)
+            data += ec.codes_get_message(h)
+            ec.codes_release(h)
+    path.write_bytes(bytes(data))
+    with pytest.raises(InputError, match=r"10u is not a field at a point in time: product "
+                                         "template 8, a statistic"):
+        read_forecast(path)
 
 
 def test_grib1_ncep_currents_from_the_wmo_table(tmp_path):

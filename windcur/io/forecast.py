@@ -348,6 +348,8 @@ class _Grib:
         if info["refused_params"]:
             label = info["refused_params"][0]
             gt = info["refused_params_grid"]
+            if gt == "regular_ll":  # template 0 with Ni missing: rows of different lengths
+                gt = "reduced_ll"
             raise InputError(path, message=(
                 f"{label} is on a {gt} grid ({_GRID_NAMES.get(gt, gt)}): windcur reads regular "
                 "latitude/longitude grids only"))
@@ -364,12 +366,17 @@ class _Grib:
         more = len(keys) - len(found)
         also = f" and {more} more" if more > 0 else ""
         why = ""
-        not_instant = [k for k in keys if (_GRIB2 if k[0] == 2 else _GRIB1).get(k[1])]
-        if not_instant:
-            k = not_instant[0]
-            name = self._names_of(path, [k])[k][0]
-            why = (f" ({name} is not a field at a point in time: product template {k[4]}, a "
-                   "statistic, a partition or a probability)")
+        known = [k for k in keys if (_GRIB2 if k[0] == 2 else _GRIB1).get(k[1])]
+        if known:  # a parameter windcur reads, but not as it is here
+            k = known[0]
+            name, _pid, level = names.get(k) or self._names_of(path, [k])[k]
+            if k[4] not in ((0, 1) if k[0] == 2 else (0, 1, 10)):
+                code = "product template" if k[0] == 2 else "time range indicator"
+                why = (f" ({name} is not a field at a point in time: {code} {k[4]}, a "
+                       "statistic, a partition or a probability)")
+            else:
+                why = (f" ({name} at {level} is not at a level windcur uses: the wind at 10 m "
+                       "or the surface, waves and currents at the surface)")
         raise InputError(path, message=(
             f"has no parameter windcur uses (10 m wind, waves, surface current){why}: found "
             f"{', '.join(found)}{also}"))
