@@ -588,7 +588,9 @@ class _Grib:
                 part = block[rd.rows - r0]
             return part[:, rd.cols].astype(np.float32)
         ec = self.ec
-        ec.codes_set(h, "missingValue", _MISSING)
+        masked = ec.codes_get_long(h, "bitmapPresent")
+        if masked:  # (setting it costs eccodes a millisecond or more a field)
+            ec.codes_set(h, "missingValue", _MISSING)
         values = ec.codes_get_values(h)  # float64: eccodes' float32 decoding is no faster
         if values.size != nj * ni:
             raise InputError(rd.file, field=rd.provenance["shortName"], message=(
@@ -597,7 +599,8 @@ class _Grib:
         grid2d = values.reshape(ni, nj).T if jcons else values.reshape(nj, ni)
         part = grid2d[rows][:, rd.cols]
         out = part.astype(np.float32)
-        out[part == _MISSING] = np.nan
+        if masked:
+            out[part == _MISSING] = np.nan
         return out
 
     def _simple_rows(self, h, rd, fd):
