@@ -260,3 +260,29 @@ def given_anywhere(route, schedule, conditions, f) -> bool:
     if getattr(conditions, f) is not None or (schedule is not None and f in schedule.fields):
         return True
     return f in route.conditions or (f == "wind_speed_ms" and "wind_speed_kn" in route.conditions)
+
+
+def beyond_limits(values: dict, used: dict):
+    """The first forecast value used that windcur takes from no source
+    (:data:`windcur.limits.FORECAST_LIMITS`): ``(field, words, unit, limit, index)``, or None.
+
+    ``values``: field -> per-point values; ``used``: field -> where they are used (bool, the
+    same shape). Both bounds are checked (a NaN is no value; an infinity is beyond), except
+    the period of a calm sea (no wave height), which is not looked at."""
+    from windcur.limits import FORECAST_LIMITS
+
+    for f, what, unit, limit in FORECAST_LIMITS:
+        where = np.asarray(used.get(f, False), dtype=bool)
+        if not where.any():
+            continue
+        v = np.broadcast_to(np.asarray(values[f], dtype=float), where.shape)
+        with np.errstate(invalid="ignore"):
+            low = v < limit.lo
+            if f == "wave_period_s":
+                low &= np.broadcast_to(np.asarray(values.get("wave_height_m", np.nan),
+                                                  dtype=float), where.shape) > 0
+            bad = where & (low | (v > limit.hi) | np.isinf(v))
+        if bad.any():
+            return f, what, unit, limit, np.unravel_index(int(np.argmax(bad)), bad.shape)
+    return None
+

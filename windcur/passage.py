@@ -26,6 +26,7 @@ from windcur import geodesy
 from windcur.conditions import (
     SOURCES,
     Conditions,
+    beyond_limits,
     forecast_values,
     given_anywhere,
     layer,
@@ -43,7 +44,6 @@ from windcur.errors import (
     TooManySegmentsError,
 )
 from windcur.limits import (
-    FORECAST_LIMITS,
     LEEWAY_COEFFICIENT,
     MAX_WAVE_STEEPNESS,
     PASSAGE_H,
@@ -1180,34 +1180,25 @@ def _forecast_coverage(sample, sources, route, segs, t_mid, forecast):
 
 def _check_forecast_values(sources, route, segs, t_mid, forecast):
     """An :class:`InputError` for a forecast value used on a segment outside what windcur takes
-    from any source (a wind above 50 m/s, a negative wave height, a period under 0.5 s in a
-    sea that has waves, an infinity...), naming the file, the first leg, its position and time,
-    and the value."""
+    from any source (:func:`windcur.conditions.beyond_limits`: a wind above 50 m/s, a negative
+    wave height...), naming the file, the first leg, its position and time, and the value."""
     from windcur.forecast import position_text, time_text
 
     n = len(segs.leg)
     k_forecast = SOURCES.index("forecast")
-    for f, what, unit, limit in FORECAST_LIMITS:
-        used = origin(sources, f, (n,)) == k_forecast
-        if not used.any():
-            continue
-        given = dict(sources)["forecast"]
-        v = np.broadcast_to(given[f], (n,))
-        with np.errstate(invalid="ignore"):
-            low = v < limit.lo
-            if f == "wave_period_s":  # a calm sea's period is not looked at
-                low &= np.broadcast_to(given["wave_height_m"], (n,)) > 0
-            bad = used & (low | ~(v <= limit.hi))
-        if not bad.any():
-            continue
-        i = int(np.argmax(bad))
-        leg = int(segs.leg[i])
-        source = ", ".join(forecast.sources) or "the forecast"
-        raise InputError(source, field=f, leg=leg + 1, message=(
-            f"leg {leg + 1} ({route.names[leg]} → {route.names[leg + 1]}) at "
-            f"{position_text(segs.mid_lat_deg[i], segs.mid_lon_deg[i])} on "
-            f"{time_text(t_mid[i])}: the forecast's {what} is {v[i]:.4g} {unit}: expected "
-            f"{limit.expected}"))
+    given = dict(sources)["forecast"]
+    used = {f: origin(sources, f, (n,)) == k_forecast for f in given}
+    bad = beyond_limits(given, used)
+    if bad is None:
+        return
+    f, what, unit, limit, (i,) = bad
+    leg = int(segs.leg[i])
+    v = float(np.broadcast_to(given[f], (n,))[i])
+    raise InputError(", ".join(forecast.sources) or "the forecast", field=f, leg=leg + 1,
+                     message=(f"leg {leg + 1} ({route.names[leg]} → {route.names[leg + 1]}) at "
+                              f"{position_text(segs.mid_lat_deg[i], segs.mid_lon_deg[i])} on "
+                              f"{time_text(t_mid[i])}: the forecast's {what} is {v:.4g} {unit}: "
+                              f"expected {limit.expected}"))
 
 
 def _forecast_wave_flags(sample, cond, wc, n):

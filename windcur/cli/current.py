@@ -136,10 +136,10 @@ def _from_forecast(paths, lat, lon, when, u10, kw):
     where the forecast has no data, with a warning saying why)."""
     import numpy as np
 
+    from windcur.conditions import beyond_limits
     from windcur.errors import InputError
     from windcur.forecast import NoData, position_text, time_text
     from windcur.io.forecast import read_forecast
-    from windcur.limits import FORECAST_LIMITS
     from windcur.model import PEAK_PERIOD, TOTAL_SEA
 
     t = when.timestamp()
@@ -185,18 +185,18 @@ def _from_forecast(paths, lat, lon, when, u10, kw):
     if got("current"):
         out["current_set_deg"] = float(s.current_set_deg)
         out["current_drift_kn"] = float(s.current_drift_kn)
-    used = {"wind_speed_ms": out.get("wind_speed_ms") if out["sources"]["wind"] == "forecast"
-            else None, "current_drift_kn": out.get("current_drift_kn"), **{
-                f: out["kw"].get(f) for f in ("wave_height_m", "wave_period_s")
-                if out["sources"].get("waves") == "forecast"}}
-    for f, what, unit, limit in FORECAST_LIMITS:
-        v = used.get(f)
-        h = used.get("wave_height_m")
-        calm = f == "wave_period_s" and not (h is not None and h > 0)  # its period not looked at
-        if v is not None and not (limit.contains(v) or (calm and v <= limit.hi)):
-            raise InputError(", ".join(fc.sources), field=f, message=(
-                f"at {where}: the forecast's {what} is {v:.4g} {unit}: expected "
-                f"{limit.expected}"))
+    values = {"wind_speed_ms": out.get("wind_speed_ms"), **out["kw"],
+              "current_drift_kn": out.get("current_drift_kn")}
+    values = {f: np.nan if v is None else v for f, v in values.items()}
+    waves = out["sources"].get("waves") == "forecast"
+    used = {"wind_speed_ms": out["sources"]["wind"] == "forecast", "wave_height_m": waves,
+            "wave_period_s": waves, "current_drift_kn": got("current")}
+    bad = beyond_limits(values, used)
+    if bad is not None:
+        f, what, unit, limit, _ = bad
+        raise InputError(", ".join(fc.sources), field=f, message=(
+            f"at {where}: the forecast's {what} is {values[f]:.4g} {unit}: expected "
+            f"{limit.expected}"))
     return out
 
 
