@@ -27,17 +27,22 @@ def wind(tmp_path, edition=2, bits=8, steps=(0, 24, 48)):
     return path
 
 
-def patch(path, out, edits):
-    """Copy of a GRIB file with bytes replaced in every message: key -> bytes at the key's
-    offset (eccodes' codes_get_offset)."""
+def patch(path, out, edits, only=None):
+    """Copy of a GRIB file with bytes replaced in every message (or the messages numbered in
+    ``only``, from 1): key -> bytes at the key's offset (eccodes' codes_get_offset)."""
     import eccodes as ec
 
     data = bytearray(path.read_bytes())
     with open(path, "rb") as f:
+        number = 0
         while True:
             h = ec.codes_grib_new_from_file(f)
             if h is None:
                 break
+            number += 1
+            if only is not None and number not in only:
+                ec.codes_release(h)
+                continue
             try:
                 at = int(ec.codes_get_double(h, "offset"))
                 for key, value in edits.items():
@@ -224,3 +229,41 @@ def test_ni_missing_is_a_reduced_grid(tmp_path):
     assert line.endswith("10u (paramId 165, heightAboveGround 10) is on a reduced_ll grid "
                          "(reduced latitude/longitude): windcur reads regular "
                          "latitude/longitude grids only")
+
+
+@pytest.mark.parametrize("edition,key,value,said", [
+    # GRIB 1 counts its values from the section's length: 8 bits claimed over 12-bit data
+    (1, "bitsPerValue", bytes([8]), "has 165 points and 247 values for a 15 x 11 grid"),
+    (2, "numberOfValues", b"\xff\xff\xff\xff", "has 165 points and 4294967295 values"),
+])
+def test_a_later_message_that_lies_about_its_values(tmp_path, edition, key, value, said):
+    """The message of 10v at 24 h only: its counts are checked before it is decoded (the
+    first message's check does not cover it), in windcur's unpacking and in eccodes'."""
+    bad = patch(wind(tmp_path, edition, bits=12), tmp_path / f"later.grib{edition}",
+                {key: value}, only={4})
+    for box in (None, (-15.0, 33.0, -10.0, 35.0)):  # eccodes decodes all; windcur the rows
+        with pytest.raises(InputError, match=f"10v .*valid 2027-03-02T00:00Z {said}"):
+            read_forecast(bad, bbox=box)
+
+
+def test_a_time_unit_eccodes_cannot_turn_into_a_date(tmp_path):
+    """Unit 255 ('missing'): eccodes' validityDate never returns; windcur asks it nothing."""
+    bad = patch(wind(tmp_path), tmp_path / "unit.grib2",
+                {"indicatorOfUnitOfTimeRange": bytes([255])}, only={1})
+    line = one_error(invoke("forecast", bad), bad)
+    assert line.endswith("GRIB message 1: unit of time range 255: expected minutes, hours, "
+                         "days, 3, 6 or 12 hours, or seconds (GRIB 2 code table 4.4: 0, 1, 2, "
+                         "10, 11, 12 or 13)")
+    far = patch(wind(tmp_path), tmp_path / "far.grib2",
+                {"forecastTime": (2 ** 31 - 1).to_bytes(4, "big")}, only={3})
+    line = one_error(invoke("forecast", far), far)
+    assert line.endswith("GRIB message 3: forecast time 2147483647 (unit 1) is more than "
+                         "10 000 years from the reference time: expected a forecast step")
+
+
+def test_ni_missing_beside_usable_messages_is_named_a_reduced_grid(tmp_path):
+    bad = patch(wind(tmp_path), tmp_path / "mixed.grib2", {"Ni": b"\xff\xff\xff\xff"},
+                only={5, 6})
+    fc = read_forecast(bad)
+    assert any("on reduced_ll grids not used: windcur reads regular latitude/longitude grids "
+               "only" in w for w in fc.warnings), fc.warnings

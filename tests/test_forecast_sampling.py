@@ -340,6 +340,10 @@ def test_cf_times_and_units():
         cf_times([0], "days since 2000-01-01", "360_day")
     with pytest.raises(ValueError, match="fortnights"):
         cf_times([0], "fortnights since 2000-01-01")
+    with pytest.raises(ValueError, match="months have no fixed length"):
+        cf_times([0], "months since 2000-01-01")
+    with pytest.raises(ValueError, match="not finite numbers .missing or infinite times"):
+        cf_times([0, np.inf], "hours since 2000-01-01")
     assert unit_factor("knots", "speed") == pytest.approx(1852 / 3600)
     assert unit_factor("m s**-1", "speed") == 1.0
     assert unit_factor("Degree true", "direction") == 1.0
@@ -388,5 +392,7 @@ def test_nan_positions_have_no_data_and_nan_times_are_refused():
     assert np.isnan(s.wave_height_m[:2]).all() and s.wave_height_m[2] == 1.0
     with pytest.raises(ValueError, match="time: NaT at position 1: expected valid times"):
         fc.sample(0.5, 0.5, np.array([TIMES[0], "NaT"], dtype="datetime64[s]"))
+    with pytest.raises(ValueError, match="time: NaT at position 0"):
+        fc.sampler([0.5], [0.5]).sample(np.datetime64("NaT"))
     with pytest.raises(ValueError, match="time: nan at position 0"):
         Forecast.from_arrays([np.nan, 0.0], lat, lon, wave_height_m=np.ones((2, 2, 2)))

@@ -32,7 +32,8 @@ def one_message(edition, bits, values, decimal=0):
 
 @pytest.mark.parametrize("edition", [1, 2])
 @pytest.mark.parametrize("bits,decimal", [(1, 0), (5, 0), (8, 0), (12, 0), (16, 0), (17, 0),
-                                          (24, 0), (31, 0), (32, 0), (None, 2)])
+                                          (24, 0), (31, 0), (32, 0), (None, 2), (None, 5),
+                                          (None, -1)])
 def test_rows_unpacked_as_eccodes_decodes_them(edition, bits, decimal):
     """Every width, byte-aligned or not; with a decimal scale factor eccodes picks the width."""
     import eccodes as ec
@@ -45,7 +46,7 @@ def test_rows_unpacked_as_eccodes_decodes_them(edition, bits, decimal):
         assert ec.codes_get_long(h, "decimalScaleFactor") == decimal
         if bits is None:
             bits = ec.codes_get_long(h, "bitsPerValue")
-            assert 10 < bits < 16
+            assert 0 < bits < 32
         assert ec.codes_get_long(h, "bitsPerValue") == bits
         want = ec.codes_get_values(h)  # eccodes' decoding, float64
         message = ec.codes_get_message(h)
@@ -60,8 +61,8 @@ def test_rows_unpacked_as_eccodes_decodes_them(edition, bits, decimal):
         start, size = simple_packing.byte_span(first, count, bits)
         got = simple_packing.unpack(message[at + start:at + start + size], first, count, bits,
                                     *keys)
-        # the same formula in the same order as eccodes: equal to a few float64 ulps
-        np.testing.assert_allclose(got, want[first:first + count], rtol=1e-13, atol=1e-12)
+        # the same formula, in the same order and with the same powers as eccodes: equal
+        np.testing.assert_array_equal(got, want[first:first + count])
 
 
 @pytest.mark.parametrize("edition", [1, 2])

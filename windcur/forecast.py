@@ -336,6 +336,9 @@ def cf_times(values, units, calendar=None):
         raise ValueError(f"calendar {str(calendar)!r} is not one windcur reads: expected "
                          "standard, gregorian or proleptic_gregorian")
     m = re.match(r"^\s*(\w+)\s+since\s+(.+)$", str(units), re.IGNORECASE)
+    if m is not None and m.group(1).lower().rstrip("s") in ("month", "year", "common_year"):
+        raise ValueError(f"time units {str(units)!r}: {m.group(1)} have no fixed length: "
+                         "expected seconds, minutes, hours or days since a time")
     if m is None or m.group(1).lower() not in _UNIT_SECONDS:
         raise ValueError(f"time units {str(units)!r} are not '<unit> since <time>': expected "
                          "e.g. 'hours since 1900-01-01 00:00:00'")
@@ -358,7 +361,7 @@ def cf_times(values, units, calendar=None):
         offset = sign * (hours * 3600 + minutes * 60)
     v = np.asarray(values, dtype=np.float64) * scale + (sec - int(sec)) - offset
     if not np.isfinite(v).all():
-        raise ValueError("time values that are not numbers (missing times)")
+        raise ValueError("time values that are not finite numbers (missing or infinite times)")
     far = np.abs(v) > _CF_SPAN_S  # beyond, int64 seconds would overflow without a word
     if far.any():
         raise ValueError(f"a time value of {float(np.asarray(values).ravel()[np.argmax(far)]):g} "
@@ -1050,7 +1053,7 @@ class PointSampler:
 
     def sample(self, time, sl=slice(None)) -> ForecastSample:
         lat, lon = self.lat[sl], self.lon[sl]
-        tsec = np.broadcast_to(to_seconds(time), lat.shape)
+        tsec = np.broadcast_to(_valid_seconds(time), lat.shape)
 
         def spaces(f):
             key = (f.grid, f.full_grid)

@@ -1197,7 +1197,7 @@ def _check_forecast_values(sources, route, segs, t_mid, forecast):
     raise InputError(", ".join(forecast.sources) or "the forecast", field=f, leg=leg + 1,
                      message=(f"leg {leg + 1} ({route.names[leg]} → {route.names[leg + 1]}) at "
                               f"{position_text(segs.mid_lat_deg[i], segs.mid_lon_deg[i])} on "
-                              f"{time_text(t_mid[i])}: the forecast's {what} is {v:.4g} {unit}: "
+                              f"{time_text(t_mid[i])}: the forecast's {what} is {v:.6g} {unit}: "
                               f"expected {limit.expected}"))
 
 

@@ -195,7 +195,7 @@ def _from_forecast(paths, lat, lon, when, u10, kw):
     if bad is not None:
         f, what, unit, limit, _ = bad
         raise InputError(", ".join(fc.sources), field=f, message=(
-            f"at {where}: the forecast's {what} is {values[f]:.4g} {unit}: expected "
+            f"at {where}: the forecast's {what} is {values[f]:.6g} {unit}: expected "
             f"{limit.expected}"))
     return out
 

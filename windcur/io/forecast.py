@@ -348,8 +348,6 @@ class _Grib:
         if info["refused_params"]:
             label = info["refused_params"][0]
             gt = info["refused_params_grid"]
-            if gt == "regular_ll":  # template 0 with Ni missing: rows of different lengths
-                gt = "reduced_ll"
             raise InputError(path, message=(
                 f"{label} is on a {gt} grid ({_GRID_NAMES.get(gt, gt)}): windcur reads regular "
                 "latitude/longitude grids only"))
@@ -435,6 +433,8 @@ class _Grib:
         regular = grid_code == 0 and (rank is None or not ec.codes_is_missing(h, "Ni"))
         if not regular:
             grid_type = self._grid_type(h, ed, grid_code)
+            if grid_type == "regular_ll":  # template 0 with Ni missing: rows of other lengths
+                grid_type = "reduced_ll"
             info["refused"][grid_type] += 1
             if rank is not None:
                 info["refused_params"].append(self._label(h, ed))
@@ -492,7 +492,7 @@ class _Grib:
         side = "before" if start is not None and t < start else \
             "after" if end is not None and t > end else None
         if side is None:
-            rd.data[(member, t)] = self._decode(h, rd, self._fd)
+            rd.data[(member, t)] = self._decode(h, rd, t, self._fd)
             self.taken[key] = path
             return False
         slot = (role, member, side)
@@ -571,15 +571,24 @@ class _Grib:
         return _RoleData(role, name, path, order, label, prov, geometry, grid, full,
                          np.asarray(rows), np.asarray(cols), (nj, ni, jcons), edition=edition)
 
-    def _decode(self, h, rd, fd=None):
-        """The field of one message, cropped to ``rd``'s rows and columns [float32, NaN where
-        masked]. A simple-packed field is unpacked here for the rows needed
+    def _decode(self, h, rd, t, fd=None):
+        """The field of one message (valid at ``t``), cropped to ``rd``'s rows and columns
+        [float32, NaN where masked]. A simple-packed field is unpacked here for the rows needed
         (:mod:`windcur.io.simple_packing`); any other is decoded whole by eccodes. ``fd``: the
         open file of the message (read without multi-field support), else its bytes are asked
-        of eccodes."""
+        of eccodes. Its counts of points and values are checked first, every message: eccodes
+        would allocate what a header claims."""
+        ec = self.ec
+        gl = ec.codes_get_long
         nj, ni, jcons = rd.shape
+        masked = gl(h, "bitmapPresent")
+        points, coded = gl(h, "numberOfDataPoints"), gl(h, "numberOfCodedValues")
+        if points != nj * ni or (coded != points if not masked else coded > points):
+            raise InputError(rd.file, field=rd.provenance["shortName"], message=(
+                f"{rd.label} valid {time_text(t)} has {points} points and {coded} values for "
+                f"a {ni} x {nj} grid: expected one value per grid point"))
         rows = _as_slice(rd.rows)
-        band = self._simple_rows(h, rd, fd)
+        band = self._simple_rows(h, rd, fd, masked)
         if band is not None:
             r0, block = band
             if isinstance(rows, slice):
@@ -587,11 +596,15 @@ class _Grib:
             else:
                 part = block[rd.rows - r0]
             return part[:, rd.cols].astype(np.float32)
-        ec = self.ec
-        masked = ec.codes_get_long(h, "bitmapPresent")
         if masked:  # (setting it costs eccodes a millisecond or more a field)
             ec.codes_set(h, "missingValue", _MISSING)
-        values = ec.codes_get_values(h)  # float64: eccodes' float32 decoding is no faster
+        try:
+            values = ec.codes_get_values(h)  # float64: eccodes' float32 decoding is no faster
+        except ec.GribInternalError as e:
+            raise InputError(rd.file, field=rd.provenance["shortName"], message=(
+                f"{rd.label} valid {time_text(t)} cannot be decoded ({e}): {coded} values of "
+                f"{gl(h, 'bitsPerValue')} bits in {ec.codes_get(h, 'packingType')} packing do "
+                "not fit its data section")) from None
         if values.size != nj * ni:
             raise InputError(rd.file, field=rd.provenance["shortName"], message=(
                 f"{rd.label} has {values.size} values for a {ni} x {nj} grid: expected one per "
@@ -603,7 +616,7 @@ class _Grib:
             out[part == _MISSING] = np.nan
         return out
 
-    def _simple_rows(self, h, rd, fd):
+    def _simple_rows(self, h, rd, fd, masked):
         """(first file row, the file rows ``rd`` needs [float64, nrows x Ni]) of a message in
         simple packing with no bitmap and rows stored one after another, when they are at most
         a quarter of the field's; None for any other (left to eccodes)."""
@@ -618,8 +631,7 @@ class _Grib:
         elif gl(h, "dataFlag") >> 4 != 0:  # spherical, complex, integer or extended packing
             return None
         bits = gl(h, "bitsPerValue")
-        if gl(h, "bitmapPresent") or bits > simple_packing.MAX_BITS \
-                or gl(h, "numberOfValues") != nj * ni:
+        if masked or bits > simple_packing.MAX_BITS:  # (the counts are checked by _decode)
             return None
         data_at = gl(h, "offsetBeforeData")
         section = "7" if rd.edition == 2 else "4"  # the data section
@@ -677,7 +689,7 @@ class _Grib:
                         continue
                     if (role, member, t) not in self.taken:
                         try:
-                            rd.data[(member, t)] = self._decode(h, rd)
+                            rd.data[(member, t)] = self._decode(h, rd, t)
                         except self.ec.GribInternalError as e:
                             raise InputError(rd.file, message=(
                                 f"cannot be decoded: {rd.label} valid {time_text(t)}: "
@@ -815,10 +827,21 @@ def _valid_time(ec, h, edition, cache):
     if ref is None:
         ref = cache[key] = _seconds(*key)
     if edition == 2:  # templates 0 and 1: forecastTime in indicatorOfUnitOfTimeRange
-        unit = _TIME_UNITS.get(gl(h, "indicatorOfUnitOfTimeRange"))
-        if unit is not None:
-            return ref + gl(h, "forecastTime") * unit, ref
+        code = gl(h, "indicatorOfUnitOfTimeRange")
+        unit = _TIME_UNITS.get(code)
+        if unit is None:  # (eccodes' validityDate never returns for some, 255 among them)
+            raise _BadTime(f"unit of time range {code}: expected minutes, hours, days, 3, 6 or "
+                           "12 hours, or seconds (GRIB 2 code table 4.4: 0, 1, 2, 10, 11, 12 "
+                           "or 13)")
+        step = gl(h, "forecastTime") * unit
+        if abs(step) > _SPAN_S:
+            raise _BadTime(f"forecast time {gl(h, 'forecastTime')} (unit {code}) is more than "
+                           "10 000 years from the reference time: expected a forecast step")
+        return ref + step, ref
     return _seconds(gl(h, "validityDate"), gl(h, "validityTime"), "validity"), ref
+
+
+_SPAN_S = 10000 * 366 * 86400.0  #: 10 000 years [s], more than any forecast's span
 
 
 def _geometry(ec, h):

@@ -47,13 +47,22 @@ def unpack(buf, first, count, bits_per_value, reference, binary_scale, decimal_s
         raise ValueError(f"{bits_per_value} bits per value: at most {MAX_BITS} unpacked here")
     if bits_per_value == 0:  # a constant field
         return np.full(count, float(reference))
-    with np.errstate(over="ignore", under="ignore"):  # as eccodes: scale factors out of range
-        d = np.power(10.0, -float(decimal_scale))  # give inf or 0, not an exception
-        s = np.ldexp(1.0, int(binary_scale))
+    d = _power(-int(decimal_scale), 10.0)
+    s = _power(int(binary_scale), 2.0)
     lead = first % 8
     x = _integers(np.frombuffer(buf, dtype=np.uint8), lead + count, bits_per_value)[lead:]
     with np.errstate(over="ignore", invalid="ignore"):
         return (x * s + reference) * d
+
+
+def _power(exponent, base):
+    """``base ** exponent`` as eccodes computes it (grib_power: one multiplication or division
+    at a time, so 10^-5 is 1/10/10/10/10/10, not the nearest double to 1e-5); out of range it
+    gives inf or 0, as eccodes does, not an exception."""
+    out = 1.0
+    for _ in range(min(abs(exponent), 2200)):  # beyond, inf or 0 already
+        out = out / base if exponent < 0 else out * base  # floats: inf or 0, no exception
+    return out
 
 
 def _integers(raw, count, bits):
