@@ -29,6 +29,7 @@ import tempfile
 import time
 
 import numpy as np
+from throughput import run_child as _run_child
 
 PY = sys.executable
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -119,17 +120,8 @@ def bare_loop(path, lo_h, hi_h):
 
 
 def run_child(cmd):
-    """Wall time [s] and peak RSS [MB] of a child process."""
-    t = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            env={**os.environ, "PYTHONPATH": ROOT})
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t
-    err = proc.stderr.read().decode()
-    proc.stderr.close()
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"failed: {' '.join(cmd)}\n{err}")
-    return wall, usage.ru_maxrss / 1024.0
+    """Wall time [s] and peak RSS [MB] of a child process that imports this checkout."""
+    return _run_child(cmd, env={**os.environ, "PYTHONPATH": ROOT})
 
 
 def route_with_forecast(route, grib, out):

@@ -42,10 +42,10 @@ def make_route(path, n, seed=1):
     return lat, lon
 
 
-def run_child(cmd):
-    """Wall time [s] and peak RSS [MB] of a child process."""
+def run_child(cmd, env=None):
+    """Wall time [s] and peak RSS [MB] of a child process (``env``: its environment)."""
     t = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t
     err = proc.stderr.read().decode()
